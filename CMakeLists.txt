@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(suspension_hil VERSION 0.1.0 LANGUAGES CXX)
+
+# One build for the whole rig: the plain-C++ libraries in common/, the DDS
+# transport, the services, the user's tools and the tests.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(HIL_WERROR "Treat warnings as errors in project code" ON)
+set(HIL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                 -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+                 -Wnull-dereference -Wdouble-promotion -Wformat=2)
+if(HIL_WERROR)
+  list(APPEND HIL_WARNINGS -Werror)
+endif()
+
+# Every project target calls this; generated code (fastddsgen) does not, so its
+# warnings are not ours to fix.
+function(hil_target_defaults target)
+  target_compile_options(${target} PRIVATE ${HIL_WARNINGS})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Where `hil` looks for its subcommand executables (hil-sim, hil-launch, ...)
+# and services: all binaries land in one directory.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+enable_testing()
+
+# Source directories in dependency order. Each owns its CMakeLists.txt.
+set(HIL_SUBDIRS
+  common/core common/model common/road common/metrics common/control common/fuzzy
+  common/config common/sim idl common/transport common/rig
+  services tools tests bench)
+foreach(dir IN LISTS HIL_SUBDIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
