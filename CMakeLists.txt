@@ -44,6 +44,8 @@ find_package(benchmark REQUIRED)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HilTest)
 
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS

@@ -1,0 +1,15 @@
+# hil_add_gtest(NAME name SOURCES a.cpp b.cpp LIBS hil_x ... [LABELS unit])
+# One GoogleTest executable, registered with CTest test by test so `ctest -j`
+# spreads them over the cores.
+include(GoogleTest)
+function(hil_add_gtest)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  hil_target_defaults(${T_NAME})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
