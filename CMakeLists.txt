@@ -49,7 +49,7 @@ include(HilTest)
 
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS
-  common/core common/model common/road common/metrics common/control common/fuzzy
+  common/core common/road common/model common/ingest common/metrics common/control common/fuzzy
   common/config common/sim idl common/transport common/rig
   services tools tests bench)
 foreach(dir IN LISTS HIL_SUBDIRS)

@@ -1,0 +1,290 @@
+// Plant tests against independent expectations: the exact matrix-exponential
+// solution of the passive (linear) quarter car, its eigenvalues, the blocked
+// actuator's closed-form solution, and the limits under random inputs.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "hil/model/quarter_car_plant.h"
+
+namespace hil::model {
+namespace {
+
+/// A road held at a constant height (a step at t = 0⁻: no ż_r impulse).
+class ConstantRoad final : public road::Road {
+ public:
+  explicit ConstantRoad(double z) : z_(z) {}
+  road::RoadPoint sample(double) const override { return {z_, 0.0}; }
+  std::string describe() const override { return "constant"; }
+
+ private:
+  double z_;
+};
+
+/// A rough road: sum of sines with large, fast content (for the limit tests).
+class RoughRoad final : public road::Road {
+ public:
+  road::RoadPoint sample(double t) const override {
+    const double z = 0.08 * std::sin(2 * std::numbers::pi * 1.3 * t) + 0.03 * std::sin(2 * std::numbers::pi * 11.0 * t) +
+                     (std::fmod(t, 0.7) < 0.35 ? 0.05 : -0.05);
+    const double dz = 0.08 * 2 * std::numbers::pi * 1.3 * std::cos(2 * std::numbers::pi * 1.3 * t) +
+                      0.03 * 2 * std::numbers::pi * 11.0 * std::cos(2 * std::numbers::pi * 11.0 * t);
+    return {z, dz};
+  }
+  std::string describe() const override { return "rough"; }
+};
+
+/// Passive quarter car ẋ = A x + B z_r for x = [z_s, ż_s, z_u, ż_u], constant road.
+void passive_matrices(const VehicleParams& v, Eigen::Matrix4d& A, Eigen::Vector4d& B) {
+  A.setZero();
+  A(0, 1) = 1;
+  A(1, 0) = -v.k_s_npm / v.m_s_kg;
+  A(1, 1) = -v.b_s_nspm / v.m_s_kg;
+  A(1, 2) = v.k_s_npm / v.m_s_kg;
+  A(1, 3) = v.b_s_nspm / v.m_s_kg;
+  A(2, 3) = 1;
+  A(3, 0) = v.k_s_npm / v.m_u_kg;
+  A(3, 1) = v.b_s_nspm / v.m_u_kg;
+  A(3, 2) = -(v.k_s_npm + v.k_t_npm) / v.m_u_kg;
+  A(3, 3) = -(v.b_s_nspm + v.b_t_nspm) / v.m_u_kg;
+  B.setZero();
+  B(3) = v.k_t_npm / v.m_u_kg;
+}
+
+PlantParams passive_params() {
+  PlantParams p;
+  p.actuator_active = false;
+  return p;
+}
+
+TEST(QuarterCarPlant, PassiveMatchesMatrixExponentialSolution) {
+  const PlantParams params = passive_params();
+  Eigen::Matrix4d A;
+  Eigen::Vector4d B;
+  passive_matrices(params.vehicle, A, B);
+
+  const double z_r = 0.05;
+  ConstantRoad road(z_r);
+  QuarterCarPlant plant(params, road);
+  PlantVector x0 = PlantVector::Zero();
+  x0[kZs] = 0.02;
+  x0[kDzs] = -0.1;
+  x0[kZu] = -0.01;
+  x0[kDzu] = 0.3;
+  plant.set_state(x0, 0.0);
+  const Eigen::Vector4d y0(x0[kZs], x0[kDzs], x0[kZu], x0[kDzu]);
+
+  const double dt = 1e-3;
+  double worst_rel = 0.0;
+  for (int k = 1; k <= 3000; ++k) {
+    plant.advance(0.0, dt);
+    if (k % 250 != 0) continue;
+    const double t = k * dt;
+    // x(t) = e^{At} x0 + A⁻¹ (e^{At} − I) B u  for a constant input u.
+    const Eigen::Matrix4d eAt = (A * t).exp();
+    const Eigen::Vector4d exact =
+        eAt * y0 + A.fullPivLu().solve((eAt - Eigen::Matrix4d::Identity()) * B * z_r);
+    const Eigen::Vector4d got(plant.state()[kZs], plant.state()[kDzs], plant.state()[kZu], plant.state()[kDzu]);
+    const Eigen::Vector4d scale = exact.cwiseAbs().cwiseMax(Eigen::Vector4d::Constant(1e-3));
+    const double rel = ((got - exact).cwiseAbs().cwiseQuotient(scale)).maxCoeff();
+    worst_rel = std::max(worst_rel, rel);
+  }
+  EXPECT_LE(worst_rel, 1e-9);
+}
+
+TEST(QuarterCarPlant, ModalFrequenciesFromEigenvaluesAndFreeResponse) {
+  const PlantParams params = passive_params();
+  Eigen::Matrix4d A;
+  Eigen::Vector4d B;
+  passive_matrices(params.vehicle, A, B);
+  Eigen::EigenSolver<Eigen::Matrix4d> es(A);
+  std::vector<double> natural_hz;
+  double body_damped_hz = 1e9;
+  for (int i = 0; i < 4; ++i) {
+    const auto lam = es.eigenvalues()[i];
+    if (lam.imag() > 0) {
+      natural_hz.push_back(std::abs(lam) / (2 * std::numbers::pi));
+      body_damped_hz = std::min(body_damped_hz, lam.imag() / (2 * std::numbers::pi));
+    }
+  }
+  ASSERT_EQ(natural_hz.size(), 2u);
+  std::sort(natural_hz.begin(), natural_hz.end());
+  EXPECT_NEAR(natural_hz[0], 1.173, 1e-3);
+  EXPECT_NEAR(natural_hz[1], 8.861, 1e-3);
+
+  // Free response of the plant from a body displacement: the period between
+  // upward zero crossings of z_s, once the wheel mode has decayed, is the body
+  // mode's damped period.
+  ConstantRoad road(0.0);
+  QuarterCarPlant plant(params, road);
+  PlantVector x0 = PlantVector::Zero();
+  x0[kZs] = 0.05;
+  x0[kZu] = 0.05 * params.vehicle.k_s_npm / (params.vehicle.k_s_npm + params.vehicle.k_t_npm);
+  plant.set_state(x0, 0.0);
+  std::vector<double> crossings;
+  double prev = plant.state()[kZs];
+  const double dt = 1e-4;
+  for (int k = 1; k <= 80000; ++k) {
+    plant.advance(0.0, dt);
+    const double z = plant.state()[kZs];
+    if (k * dt > 1.0 && prev < 0.0 && z >= 0.0) {
+      crossings.push_back((k - 1) * dt + dt * (-prev) / (z - prev));
+    }
+    prev = z;
+  }
+  ASSERT_GE(crossings.size(), 4u);
+  const double period = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  EXPECT_NEAR(1.0 / period, body_damped_hz, 2e-3 * body_damped_hz);
+}
+
+TEST(QuarterCarPlant, StaticTyreLoad) {
+  VehicleParams v;
+  EXPECT_NEAR(v.static_tyre_load_n(), 2795.9, 0.05);
+}
+
+TEST(QuarterCarPlant, BlockedActuatorMatchesClosedFormWithoutLeakage) {
+  // Body and wheel held still, β = 0, spool parked at x0 (i_sv = x0, no play):
+  //   ḟ_a = c sqrt(P_s − f_a/A_p), c = γ A_p x0.
+  // With u = sqrt(P_s − f_a/A_p): u̇ = −c/(2 A_p), so
+  //   f_a(t) = A_p (P_s − (sqrt(P_s) − c t/(2 A_p))²)  until f_a reaches P_s A_p.
+  PlantParams params;
+  params.hold_mechanics = true;
+  params.actuator.beta_per_s = 0.0;
+  params.actuator.backlash_enabled = false;
+  ConstantRoad road(0.0);
+  QuarterCarPlant plant(params, road);
+  const double x0 = 2e-5;
+  PlantVector s = PlantVector::Zero();
+  s[kXsp] = x0;
+  plant.set_state(s, 0.0);
+  const auto& a = params.actuator;
+  const double c = a.gamma * a.A_p_m2 * x0;
+  const double t_full = 2 * a.A_p_m2 * std::sqrt(a.P_s_pa) / c;  // when f_a reaches the limit
+  double worst = 0.0;
+  for (int k = 1; k * 1e-3 < 0.9 * t_full; ++k) {
+    plant.advance(x0, 1e-3);
+    const double t = k * 1e-3;
+    const double u = std::sqrt(a.P_s_pa) - c * t / (2 * a.A_p_m2);
+    const double exact = a.A_p_m2 * (a.P_s_pa - u * u);
+    worst = std::max(worst, std::abs(plant.state()[kFa] - exact) / a.force_limit_n());
+  }
+  EXPECT_LE(worst, 1e-9);
+  // Held open for long enough, the force settles at the supply limit, not beyond.
+  for (int k = 0; k < 2000; ++k) plant.advance(x0, 1e-3);
+  EXPECT_NEAR(plant.state()[kFa], a.force_limit_n(), 1e-6 * a.force_limit_n());
+  EXPECT_LE(plant.state()[kFa], a.force_limit_n());
+}
+
+TEST(QuarterCarPlant, BlockedActuatorWithLeakageMatchesIndependentQuadrature) {
+  // β > 0: t(f) = ∫₀^f dF / (c sqrt(P_s − F/A_p) − β F), evaluated by
+  // composite Simpson quadrature, is a second method for the same ODE.
+  PlantParams params;
+  params.hold_mechanics = true;
+  params.actuator.beta_per_s = 25.0;
+  params.actuator.backlash_enabled = false;
+  ConstantRoad road(0.0);
+  QuarterCarPlant plant(params, road);
+  const double x0 = 2e-5;
+  PlantVector s = PlantVector::Zero();
+  s[kXsp] = x0;
+  plant.set_state(s, 0.0);
+  const auto& a = params.actuator;
+  const double c = a.gamma * a.A_p_m2 * x0;
+  auto rate = [&](double f) { return c * std::sqrt(a.P_s_pa - f / a.A_p_m2) - a.beta_per_s * f; };
+  auto time_to = [&](double f) {
+    const int n = 20000;
+    const double h = f / n;
+    double sum = 1 / rate(0) + 1 / rate(f);
+    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) / rate(i * h);
+    return sum * h / 3;
+  };
+  // Advance to the times at which quadrature says f_a hits given levels.
+  for (double level : {500.0, 1000.0, 1500.0, 2000.0}) {
+    const double t = time_to(level);
+    plant.reset(0.0);
+    plant.set_state(s, 0.0);
+    const int steps = static_cast<int>(t / 1e-4);
+    for (int k = 0; k < steps; ++k) plant.advance(x0, 1e-4);
+    plant.advance(x0, t - steps * 1e-4);
+    EXPECT_NEAR(plant.state()[kFa], level, 1e-6 * level) << "level " << level;
+  }
+}
+
+TEST(QuarterCarPlant, ForceLimitNeverExceededAndNoNanUnderRandomInputs) {
+  std::mt19937_64 rng(42);
+  RoughRoad road;
+  for (bool backlash : {false, true}) {
+    PlantParams params;
+    params.actuator.backlash_enabled = backlash;
+    QuarterCarPlant plant(params, road);
+    std::uniform_real_distribution<double> cmd(-3e-3, 3e-3);  // beyond the stroke on purpose
+    const double limit = params.actuator.force_limit_n();
+    double i_sv = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      if (k % 7 == 0) i_sv = cmd(rng);
+      plant.advance(i_sv, 1e-3);
+      const PlantTruth t = plant.truth();
+      ASSERT_TRUE(std::isfinite(t.f_a_n) && std::isfinite(t.z_s_m) && std::isfinite(t.ddz_s_mps2) &&
+                  std::isfinite(t.x_sp_m) && std::isfinite(t.ddz_u_mps2))
+          << "step " << k;
+      ASSERT_LE(std::abs(t.f_a_n), limit) << "step " << k;
+      ASSERT_LE(std::abs(t.x_sp_m), params.actuator.spool_stroke_m) << "step " << k;
+    }
+  }
+}
+
+TEST(QuarterCarPlant, PassiveModeHasNoActuatorForceAndClosedValveLocks) {
+  RoughRoad road;
+  PlantParams passive = passive_params();
+  QuarterCarPlant p(passive, road);
+  PlantParams locked;  // actuator on, valve closed: the oil column is a stiff spring
+  QuarterCarPlant l(locked, road);
+  double max_travel_passive = 0.0;
+  double max_travel_locked = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    p.advance(0.0, 1e-3);
+    l.advance(0.0, 1e-3);
+    EXPECT_EQ(p.truth().f_a_n, 0.0);
+    max_travel_passive = std::max(max_travel_passive, std::abs(p.state()[kZs] - p.state()[kZu]));
+    max_travel_locked = std::max(max_travel_locked, std::abs(l.state()[kZs] - l.state()[kZu]));
+  }
+  // k_oil = α A_p² ≈ 4.9e6 N/m vs k_s = 1.46e4 N/m: the locked suspension barely moves.
+  EXPECT_LT(max_travel_locked, 0.2 * max_travel_passive);
+}
+
+TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {
+  ConstantRoad road(0.0);
+  PlantParams params;
+  QuarterCarPlant plant(params, road);
+  EXPECT_EQ(plant.substeps_for(1e-3), 10);
+  EXPECT_EQ(plant.substeps_for(1.05e-3), 11);
+  EXPECT_EQ(plant.substeps_for(1e-5), 1);
+}
+
+TEST(PlantParams, EveryInvalidValueIsNamed) {
+  PlantParams p;
+  p.vehicle.m_s_kg = -1;
+  p.vehicle.k_t_npm = std::nan("");
+  p.actuator.tau_s = 0;
+  p.actuator.backlash_half_width_m = 2e-3;
+  p.integrator.max_step_s = 0;
+  const Problems problems = p.validate();
+  auto has = [&](const std::string& key) {
+    return std::any_of(problems.begin(), problems.end(), [&](const Problem& q) { return q.key == key; });
+  };
+  EXPECT_TRUE(has("vehicle.m_s"));
+  EXPECT_TRUE(has("vehicle.k_t"));
+  EXPECT_TRUE(has("actuator.tau"));
+  EXPECT_TRUE(has("actuator.backlash_half_width"));
+  EXPECT_TRUE(has("sim.plant_step"));
+  EXPECT_EQ(problems.size(), 5u);
+  ConstantRoad road(0.0);
+  EXPECT_THROW(QuarterCarPlant(p, road), ConfigError);
+}
+
+}  // namespace
+}  // namespace hil::model

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite.
+# The second command of the README's quick start; .ci/run calls it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/install-deps.sh
+bash tools/build.sh
+jobs="${HIL_TEST_JOBS:-$(nproc)}"
+# Multi-process tests use distinct DDS domain ids, so they may run in parallel.
+ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
