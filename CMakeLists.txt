@@ -52,7 +52,13 @@ set(HIL_SUBDIRS
   common/core common/road common/model common/ingest common/metrics common/control common/fuzzy
   common/config common/sim idl common/transport common/rig
   services tools tests bench)
+# Directories to leave out of this build tree (development only: e.g. while a
+# sibling library is mid-edit), as a ;-list: -DHIL_EXCLUDE="common/metrics".
+set(HIL_EXCLUDE "" CACHE STRING "source directories to skip")
 foreach(dir IN LISTS HIL_SUBDIRS)
+  if(dir IN_LIST HIL_EXCLUDE)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

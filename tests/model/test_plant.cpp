@@ -97,48 +97,57 @@ TEST(QuarterCarPlant, PassiveMatchesMatrixExponentialSolution) {
 }
 
 TEST(QuarterCarPlant, ModalFrequenciesFromEigenvaluesAndFreeResponse) {
-  const PlantParams params = passive_params();
+  // The modal frequencies of Table 1 (1.173 Hz body, 8.861 Hz wheel) are the
+  // undamped coupled natural frequencies: eigenvalues of A with b_s = b_t = 0.
+  PlantParams params = passive_params();
+  params.vehicle.b_s_nspm = 0.0;
+  params.vehicle.b_t_nspm = 0.0;
   Eigen::Matrix4d A;
   Eigen::Vector4d B;
   passive_matrices(params.vehicle, A, B);
   Eigen::EigenSolver<Eigen::Matrix4d> es(A);
-  std::vector<double> natural_hz;
-  double body_damped_hz = 1e9;
+  struct Mode {
+    double hz;
+    Eigen::Vector4d shape;
+  };
+  std::vector<Mode> modes;
   for (int i = 0; i < 4; ++i) {
     const auto lam = es.eigenvalues()[i];
-    if (lam.imag() > 0) {
-      natural_hz.push_back(std::abs(lam) / (2 * std::numbers::pi));
-      body_damped_hz = std::min(body_damped_hz, lam.imag() / (2 * std::numbers::pi));
-    }
+    if (lam.imag() > 0) modes.push_back({lam.imag() / (2 * std::numbers::pi), es.eigenvectors().col(i).real()});
   }
-  ASSERT_EQ(natural_hz.size(), 2u);
-  std::sort(natural_hz.begin(), natural_hz.end());
-  EXPECT_NEAR(natural_hz[0], 1.173, 1e-3);
-  EXPECT_NEAR(natural_hz[1], 8.861, 1e-3);
+  ASSERT_EQ(modes.size(), 2u);
+  std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.hz < b.hz; });
+  EXPECT_NEAR(modes[0].hz, 1.173, 5e-4);
+  EXPECT_NEAR(modes[1].hz, 8.861, 5e-4);
 
-  // Free response of the plant from a body displacement: the period between
-  // upward zero crossings of z_s, once the wheel mode has decayed, is the body
-  // mode's damped period.
+  // Free response of the plant released from each mode shape (displacements
+  // only, at rest): a pure oscillation at that mode's frequency, measured from
+  // the zero crossings of the dominant coordinate.
   ConstantRoad road(0.0);
-  QuarterCarPlant plant(params, road);
-  PlantVector x0 = PlantVector::Zero();
-  x0[kZs] = 0.05;
-  x0[kZu] = 0.05 * params.vehicle.k_s_npm / (params.vehicle.k_s_npm + params.vehicle.k_t_npm);
-  plant.set_state(x0, 0.0);
-  std::vector<double> crossings;
-  double prev = plant.state()[kZs];
-  const double dt = 1e-4;
-  for (int k = 1; k <= 80000; ++k) {
-    plant.advance(0.0, dt);
-    const double z = plant.state()[kZs];
-    if (k * dt > 1.0 && prev < 0.0 && z >= 0.0) {
-      crossings.push_back((k - 1) * dt + dt * (-prev) / (z - prev));
+  for (const Mode& m : modes) {
+    QuarterCarPlant plant(params, road);
+    // Real part of the eigenvector at phase 0: displacements of the mode, velocities 0.
+    Eigen::Vector2d disp(m.shape[0], m.shape[2]);
+    if (std::abs(disp[0]) < 1e-12 && std::abs(disp[1]) < 1e-12) disp = Eigen::Vector2d(m.shape[1], m.shape[3]);
+    disp *= 0.01 / disp.cwiseAbs().maxCoeff();
+    PlantVector x0 = PlantVector::Zero();
+    x0[kZs] = disp[0];
+    x0[kZu] = disp[1];
+    plant.set_state(x0, 0.0);
+    const Eigen::Index coord = std::abs(disp[0]) >= std::abs(disp[1]) ? kZs : kZu;
+    std::vector<double> crossings;
+    double prev = plant.state()[coord];
+    const double dt = 1e-5;
+    for (int k = 1; k <= 400000 && crossings.size() < 12; ++k) {
+      plant.advance(0.0, dt);
+      const double z = plant.state()[coord];
+      if (prev < 0.0 && z >= 0.0) crossings.push_back((k - 1) * dt + dt * (-prev) / (z - prev));
+      prev = z;
     }
-    prev = z;
+    ASSERT_GE(crossings.size(), 4u);
+    const double period = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+    EXPECT_NEAR(1.0 / period, m.hz, 1e-4 * m.hz);
   }
-  ASSERT_GE(crossings.size(), 4u);
-  const double period = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
-  EXPECT_NEAR(1.0 / period, body_damped_hz, 2e-3 * body_damped_hz);
 }
 
 TEST(QuarterCarPlant, StaticTyreLoad) {
@@ -184,7 +193,7 @@ TEST(QuarterCarPlant, BlockedActuatorWithLeakageMatchesIndependentQuadrature) {
   // composite Simpson quadrature, is a second method for the same ODE.
   PlantParams params;
   params.hold_mechanics = true;
-  params.actuator.beta_per_s = 25.0;
+  params.actuator.beta_per_s = 5.0;  // equilibrium force ≈ 2790 N: every level below is reached
   params.actuator.backlash_enabled = false;
   ConstantRoad road(0.0);
   QuarterCarPlant plant(params, road);
@@ -237,8 +246,18 @@ TEST(QuarterCarPlant, ForceLimitNeverExceededAndNoNanUnderRandomInputs) {
   }
 }
 
+/// A gentle sine road: the locked actuator's force stays below the relief limit.
+class GentleRoad final : public road::Road {
+ public:
+  road::RoadPoint sample(double t) const override {
+    const double w = 2 * std::numbers::pi * 1.3;
+    return {0.01 * std::sin(w * t), 0.01 * w * std::cos(w * t)};
+  }
+  std::string describe() const override { return "gentle"; }
+};
+
 TEST(QuarterCarPlant, PassiveModeHasNoActuatorForceAndClosedValveLocks) {
-  RoughRoad road;
+  GentleRoad road;
   PlantParams passive = passive_params();
   QuarterCarPlant p(passive, road);
   PlantParams locked;  // actuator on, valve closed: the oil column is a stiff spring
@@ -252,8 +271,10 @@ TEST(QuarterCarPlant, PassiveModeHasNoActuatorForceAndClosedValveLocks) {
     max_travel_passive = std::max(max_travel_passive, std::abs(p.state()[kZs] - p.state()[kZu]));
     max_travel_locked = std::max(max_travel_locked, std::abs(l.state()[kZs] - l.state()[kZu]));
   }
-  // k_oil = α A_p² ≈ 4.9e6 N/m vs k_s = 1.46e4 N/m: the locked suspension barely moves.
-  EXPECT_LT(max_travel_locked, 0.2 * max_travel_passive);
+  // k_oil = α A_p² ≈ 4.9e6 N/m vs k_s = 1.46e4 N/m: the locked suspension barely
+  // moves (the leakage β lets it creep, so not exactly by the stiffness ratio).
+  EXPECT_LT(max_travel_locked, 0.05 * max_travel_passive);
+  EXPECT_LT(std::abs(l.truth().f_a_n), locked.actuator.force_limit_n());
 }
 
 TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {

@@ -16,7 +16,7 @@ struct VehicleParams {
   double m_u_kg = 45.0;        ///< unsprung (wheel) mass, > 0
   double b_t_nspm = 415.0;     ///< tyre damping [N·s/m], >= 0
   double k_t_npm = 124600.0;   ///< tyre stiffness [N/m], > 0
-  double g_mps2 = 9.80665;     ///< gravity, only for the static tyre load
+  double g_mps2 = 9.81;        ///< gravity, only for the static tyre load (9.81: the notes' 2795.9 N)
 
   /// Static tyre load (m_s + m_u) g [N]; dynamic tyre load is reported against it.
   double static_tyre_load_n() const { return (m_s_kg + m_u_kg) * g_mps2; }
