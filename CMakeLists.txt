@@ -13,9 +13,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(HIL_WERROR "Treat warnings as errors in project code" ON)
+# -Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O2.
 set(HIL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
                  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-                 -Wnull-dereference -Wdouble-promotion -Wformat=2)
+                 -Wdouble-promotion -Wformat=2)
 if(HIL_WERROR)
   list(APPEND HIL_WARNINGS -Werror)
 endif()
@@ -50,7 +51,7 @@ include(HilTest)
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS
   common/core common/road common/model common/ingest common/metrics common/control common/fuzzy
-  common/config common/sim idl common/transport common/rig
+  common/config common/sim common/app idl common/transport common/rig
   services tools tests bench)
 # Directories to leave out of this build tree (development only: e.g. while a
 # sibling library is mid-edit), as a ;-list: -DHIL_EXCLUDE="common/metrics".

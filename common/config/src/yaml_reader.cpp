@@ -82,8 +82,11 @@ Section::Section(YamlReader* reader, YAML::Node node, std::string path)
 
 std::string Section::path_of(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
+// A default-constructed YAML::Node is a *defined* null; absence must be Undefined.
+YAML::Node undefined_node() { return YAML::Node(YAML::NodeType::Undefined); }
+
 YAML::Node Section::lookup(const std::string& key) const {
-  if (!node_ || !node_.IsMap()) return YAML::Node();
+  if (!node_ || !node_.IsMap()) return undefined_node();
   const YAML::Node n = node_[key];
   if (n) reader_->mark(path_of(key));
   return n;
@@ -203,7 +206,7 @@ Section Section::child(const std::string& key) const {
   const YAML::Node n = lookup(key);
   if (n && !n.IsMap()) {
     add_problem(key, scalar_text(n), "must be a map of keys");
-    return Section(reader_, YAML::Node(), path_of(key));
+    return Section(reader_, undefined_node(), path_of(key));
   }
   return Section(reader_, n, path_of(key));
 }

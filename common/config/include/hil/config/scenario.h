@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "hil/config/controller_config.h"
 #include "hil/core/problems.h"
 #include "hil/ingest/ingest.h"

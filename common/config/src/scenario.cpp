@@ -1,0 +1,288 @@
+#include "hil/config/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "hil/config/yaml_reader.h"
+#include "hil/control/gains.h"
+
+namespace hil::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute() || base_dir.empty()) return path;
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+void read_vehicle(const Section& s, model::VehicleParams& v) {
+  v.m_s_kg = s.get_double("m_s", v.m_s_kg);
+  v.b_s_nspm = s.get_double("b_s", v.b_s_nspm);
+  v.k_s_npm = s.get_double("k_s", v.k_s_npm);
+  v.m_u_kg = s.get_double("m_u", v.m_u_kg);
+  v.b_t_nspm = s.get_double("b_t", v.b_t_nspm);
+  v.k_t_npm = s.get_double("k_t", v.k_t_npm);
+  v.g_mps2 = s.get_double("g", v.g_mps2);
+}
+
+void read_actuator(const Section& s, model::ActuatorParams& a) {
+  a.beta_per_s = s.get_double("beta", a.beta_per_s);
+  a.A_p_m2 = s.get_double("A_p", a.A_p_m2);
+  a.tau_s = s.get_double("tau", a.tau_s);
+  a.alpha_npm5 = s.get_double("alpha", a.alpha_npm5);
+  a.P_s_pa = s.get_double("P_s", a.P_s_pa);
+  a.gamma = s.get_double("gamma", a.gamma);
+  a.spool_stroke_m = s.get_double("spool_stroke", a.spool_stroke_m);
+  a.backlash_enabled = s.get_bool("backlash", a.backlash_enabled);
+  a.backlash_half_width_m = s.get_double("backlash_half_width", a.backlash_half_width_m);
+}
+
+void read_sensors(const Section& s, model::SensorParams& p) {
+  p.seed = s.get_u64("seed", p.seed);
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const Section c = s.child(model::channel_name(static_cast<SensorChannel>(i)));
+    p.channels[i].gain = c.get_double("gain", p.channels[i].gain);
+    p.channels[i].offset = c.get_double("offset", p.channels[i].offset);
+    p.channels[i].noise_std = c.get_double("noise_std", p.channels[i].noise_std);
+  }
+}
+
+void read_ingest(const Section& s, ingest::IngestParams& p) {
+  const std::string v = s.get_choice("velocity_source", "measured", {"measured", "estimated"});
+  p.velocity_source = v == "estimated" ? ingest::VelocitySource::estimated : ingest::VelocitySource::measured;
+  p.tracker_alpha = s.get_double("tracker_alpha", p.tracker_alpha);
+  p.tracker_beta = s.get_double("tracker_beta", p.tracker_beta);
+  const Section r = s.child("ranges");
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const Section c = r.child(model::channel_name(static_cast<SensorChannel>(i)));
+    p.ranges[i].min = c.get_double("min", p.ranges[i].min);
+    p.ranges[i].max = c.get_double("max", p.ranges[i].max);
+  }
+}
+
+void read_road(const Section& s, const std::string& base_dir, road::RoadParams& p, YamlReader& reader) {
+  const std::string type = s.get_string("type", std::string(road::to_string(p.type)));
+  try {
+    road::set_road_param(p, "road.type", type);
+  } catch (const std::invalid_argument& e) {
+    s.add_problem("type", type, e.what());
+    return;
+  }
+  for (const std::string& key : s.keys()) {
+    if (key == "type" || key == "filter") continue;
+    const YAML::Node n = s.node()[key];
+    s.accept(key);
+    if (!n.IsScalar()) {
+      s.add_problem(key, "{map}", "must be a single value");
+      continue;
+    }
+    std::string value = n.Scalar();
+    if (key == "file") value = resolve(base_dir, value);
+    try {
+      road::set_road_param(p, "road." + key, value);
+    } catch (const std::invalid_argument& e) {
+      s.add_problem(key, value, e.what());
+    }
+  }
+  (void)reader;
+}
+
+void read_road_filter(const Section& s, model::RoadFilterParams& f) {
+  f.enabled = s.get_bool("enabled", f.enabled);
+  f.cutoff_hz = s.get_double("cutoff_hz", f.cutoff_hz);
+}
+
+void read_gains(const Section& s, Gains& g) {
+  g.lambda1 = s.get_double("lambda1", g.lambda1);
+  g.lambda2 = s.get_double("lambda2", g.lambda2);
+  g.lambda3 = s.get_double("lambda3", g.lambda3);
+  g.lambda4 = s.get_double("lambda4", g.lambda4);
+  g.lambda5 = s.get_double("lambda5", g.lambda5);
+  g.eps_force = s.get_double("eps_force", g.eps_force);
+  g.phi_force = s.get_double("phi_force", g.phi_force);
+  g.eps_valve = s.get_double("eps_valve", g.eps_valve);
+  g.phi_valve = s.get_double("phi_valve", g.phi_valve);
+}
+
+void read_controller(const Section& s, const std::string& base_dir, ControllerConfig& c) {
+  const std::string mode =
+      s.get_choice("mode", "passive", {"passive", "open_loop", "fixed", "type1", "type2"});
+  if (mode == "passive") c.mode = ControllerMode::passive;
+  if (mode == "open_loop") c.mode = ControllerMode::open_loop;
+  if (mode == "fixed") c.mode = ControllerMode::fixed;
+  if (mode == "type1") c.mode = ControllerMode::type1;
+  if (mode == "type2") c.mode = ControllerMode::type2;
+
+  c.gains_preset = s.get_choice("gains_preset", c.gains_preset, {"paper", "recommended"});
+  c.gains = c.gains_preset == "paper" ? control::paper_initial_gains() : control::recommended_fixed_gains();
+  read_gains(s.child("gains"), c.gains);
+
+  const std::string accel = s.get_choice("wheel_accel_source", "measured", {"measured", "model"});
+  const auto source = control::parse_wheel_accel_source(accel);
+  c.control.force.wheel_accel_source = source;
+  c.control.valve.wheel_accel_source = source;
+  c.control.valve.law = control::parse_valve_law(s.get_choice("valve_law", "dynamic", {"dynamic", "ordinary"}));
+
+  const Section f = s.child("force_loop");
+  c.control.force.f_dis_bound_mps2 = f.get_double("f_dis_bound_mps2", c.control.force.f_dis_bound_mps2);
+  const Section aw = f.child("anti_windup");
+  auto& a = c.control.force.anti_windup;
+  a.force_limit_margin = aw.get_double("force_limit_margin", a.force_limit_margin);
+  a.back_calculation = aw.get_bool("back_calculation", a.back_calculation);
+  a.back_calc_threshold_n = aw.get_double("back_calc_threshold_n", a.back_calc_threshold_n);
+  a.back_calc_time_s = aw.get_double("back_calc_time_s", a.back_calc_time_s);
+
+  const Section v = s.child("valve_loop");
+  auto& vl = c.control.valve;
+  vl.min_pressure_drop_pa = v.get_double("min_pressure_drop_pa", vl.min_pressure_drop_pa);
+  vl.i_sv_limit_m = v.get_double("i_sv_limit_m", vl.i_sv_limit_m);
+  vl.deadband_crossing_time_s = v.get_double("deadband_crossing_time_s", vl.deadband_crossing_time_s);
+  vl.deadband_rate_band_mps = v.get_double("deadband_rate_band_mps", vl.deadband_rate_band_mps);
+  vl.ordinary_phi_nps = v.get_double("ordinary_phi_nps", vl.ordinary_phi_nps);
+
+  const Section me = s.child("model_error");
+  c.model_error.m_s = me.get_double("m_s", c.model_error.m_s);
+  c.model_error.k_s = me.get_double("k_s", c.model_error.k_s);
+  c.model_error.tau = me.get_double("tau", c.model_error.tau);
+
+  const Section ol = s.child("open_loop");
+  c.open_loop.file = resolve(base_dir, ol.get_string("file", c.open_loop.file));
+
+  const Section t = s.child("tuner");
+  c.tuner.weights = t.get_string("weights", c.tuner.weights);
+  c.tuner.online = t.get_bool("online", c.tuner.online);
+  c.tuner.learning_rate = t.get_double("learning_rate", c.tuner.learning_rate);
+  c.tuner.max_step = t.get_double("max_step", c.tuner.max_step);
+  c.tuner.update_every = t.get_int("update_every", c.tuner.update_every);
+}
+
+/// The controllers' own model: the plant's parameters times the model-error factors.
+void derive_controller_model(Scenario& sc) {
+  auto& c = sc.controller;
+  model::VehicleParams v = sc.plant.vehicle;
+  v.m_s_kg *= c.model_error.m_s;
+  v.k_s_npm *= c.model_error.k_s;
+  model::ActuatorParams a = sc.plant.actuator;
+  a.tau_s *= c.model_error.tau;
+  c.control.force.vehicle = v;
+  c.control.force.actuator = a;
+  c.control.valve.vehicle = v;
+  c.control.valve.actuator = a;
+  c.control.force.period_s = sc.sim.period_s();
+  c.control.valve.period_s = sc.sim.period_s();
+  // The command range cannot exceed the valve's stroke.
+  c.control.valve.i_sv_limit_m = std::min(c.control.valve.i_sv_limit_m, a.spool_stroke_m);
+}
+
+}  // namespace
+
+const char* to_string(ControllerMode mode) {
+  switch (mode) {
+    case ControllerMode::passive: return "passive";
+    case ControllerMode::open_loop: return "open_loop";
+    case ControllerMode::fixed: return "fixed";
+    case ControllerMode::type1: return "type1";
+    case ControllerMode::type2: return "type2";
+  }
+  return "?";
+}
+
+Problems ModelErrorFactors::validate(const std::string& prefix) const {
+  Problems p;
+  require(p, std::isfinite(m_s) && m_s > 0.0, prefix + ".m_s", m_s, "factor must be finite and > 0");
+  require(p, std::isfinite(k_s) && k_s > 0.0, prefix + ".k_s", k_s, "factor must be finite and > 0");
+  require(p, std::isfinite(tau) && tau > 0.0, prefix + ".tau", tau, "factor must be finite and > 0");
+  return p;
+}
+
+std::size_t SimParams::step_count() const {
+  return static_cast<std::size_t>(std::llround(duration_s * rate_hz));
+}
+
+Problems SimParams::validate(const std::string& prefix) const {
+  Problems p;
+  require(p, std::isfinite(duration_s) && duration_s > 0.0 && duration_s <= 86400.0, "duration", duration_s,
+          "must be in (0, 86400] s");
+  require(p, std::isfinite(rate_hz) && rate_hz >= 1.0 && rate_hz <= 100000.0, prefix + ".rate_hz", rate_hz,
+          "must be in [1, 100000] Hz");
+  require(p, command_delay_steps >= 0 && command_delay_steps <= 100, prefix + ".command_delay_steps",
+          command_delay_steps, "must be in [0, 100]");
+  require(p, std::isfinite(progress_interval_s) && progress_interval_s >= 0.0, prefix + ".progress_interval_s",
+          progress_interval_s, "must be >= 0 s");
+  return p;
+}
+
+Problems Scenario::validate() const {
+  Problems p = sim.validate();
+  auto add = [&p](const Problems& more) { p.insert(p.end(), more.begin(), more.end()); };
+  add(plant.validate());
+  add(sensors.validate());
+  add(ingest.validate());
+  for (const auto& rp : road.validate()) p.push_back({rp.key, rp.value, rp.why});
+  add(controller.model_error.validate("controller.model_error"));
+  if (controller.uses_cascade()) {
+    add(control::validate_gains(controller.gains, "controller.gains"));
+    Problems cp = controller.control.validate();
+    for (auto& q : cp) q.key = "controller." + q.key;
+    add(cp);
+  }
+  if (controller.mode == ControllerMode::open_loop && controller.open_loop.file.empty()) {
+    p.push_back({"controller.open_loop.file", "", "open_loop mode needs a CSV file of t,i_sv"});
+  }
+  if (controller.uses_tuner() && controller.tuner.weights.empty()) {
+    p.push_back({"controller.tuner.weights", "", "type1/type2 modes need a weights file"});
+  }
+  if (controller.tuner.update_every < 1) {
+    p.push_back({"controller.tuner.update_every", std::to_string(controller.tuner.update_every), "must be >= 1"});
+  }
+  const double h = plant.integrator.max_step_s;
+  if (h > sim.period_s() * (1.0 + 1e-12)) {
+    std::ostringstream v;
+    v << h;
+    p.push_back({"sim.plant_step", v.str(), "must not exceed the control period 1/sim.rate_hz"});
+  }
+  return p;
+}
+
+Scenario parse_scenario(const YAML::Node& root, const std::string& where, const std::string& base_dir) {
+  YamlReader reader(root, where);
+  Section top = reader.root();
+  Scenario sc;
+  sc.source = where;
+  sc.name = top.get_string("name", fs::path(where).stem().string());
+  sc.description = top.get_string("description", "");
+  sc.sim.duration_s = top.get_double("duration", sc.sim.duration_s);
+  const Section sim = top.child("sim");
+  sc.sim.rate_hz = sim.get_double("rate_hz", sc.sim.rate_hz);
+  sc.sim.command_delay_steps = sim.get_int("command_delay_steps", sc.sim.command_delay_steps);
+  sc.sim.progress_interval_s = sim.get_double("progress_interval_s", sc.sim.progress_interval_s);
+  sc.plant.integrator.max_step_s = sim.get_double("plant_step", sc.plant.integrator.max_step_s);
+
+  read_vehicle(top.child("vehicle"), sc.plant.vehicle);
+  read_actuator(top.child("actuator"), sc.plant.actuator);
+  const Section road = top.child("road");
+  read_road(road, base_dir, sc.road, reader);
+  read_road_filter(road.child("filter"), sc.plant.road_filter);
+  read_sensors(top.child("sensors"), sc.sensors);
+  read_ingest(top.child("ingest"), sc.ingest);
+  read_controller(top.child("controller"), base_dir, sc.controller);
+
+  sc.plant.actuator_active = sc.controller.mode != ControllerMode::passive;
+  sc.ingest.calibration = sc.sensors;
+  sc.ingest.sample_period_s = sc.sim.period_s();
+  derive_controller_model(sc);
+  reader.add(sc.validate());
+  reader.finish();
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  for (const auto& o : overrides) apply_override(root, o);
+  const std::string base = fs::path(path).parent_path().string();
+  return parse_scenario(root, path, base);
+}
+
+}  // namespace hil::config

@@ -1,0 +1,28 @@
+#pragma once
+/// @file report.h
+/// The run summary a person reads (a table) and a program reads (JSON),
+/// shared by `hil sim`, `hil launch` and `hil bag export`.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hil/metrics/ride_metrics.h"
+
+namespace hil::sim {
+
+struct LabelledSummary {
+  std::string label;  ///< e.g. "paper_road1 / fixed"
+  metrics::RideSummary summary;
+};
+
+/// A fixed-width table, one column per run, one row per metric with its unit.
+std::string format_metrics_table(const std::vector<LabelledSummary>& runs);
+
+/// {"label": ..., "metrics": {"rms_body_accel_mps2": {"value": .., "unit": ".."}, ...}, ...extra}
+nlohmann::json metrics_json(const LabelledSummary& run);
+
+/// Writes JSON to a file. @throws std::runtime_error naming the path on failure.
+void write_json_file(const std::string& path, const nlohmann::json& j);
+
+}  // namespace hil::sim

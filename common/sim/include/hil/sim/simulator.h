@@ -1,0 +1,68 @@
+#pragma once
+/// @file simulator.h
+/// The monolithic simulator (`hil sim`): every rig component in one process,
+/// no DDS. The golden reference for lockstep rig runs and the fast path for
+/// sweeps and training.
+///
+/// Step k (t_k = k / rate):
+///   truth_k  = plant state at t_k             frame_k = sensors(truth_k)
+///   state_k  = ingest(frame_k)                out_k   = control stack(state_k)
+///   plant.advance(i_sv applied, 1/rate)       row_k   = (truth_k, state_k, out_k)
+/// The applied command is out_{k−d} for sim.command_delay_steps = d (0 = ideal).
+
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+
+#include "hil/config/scenario.h"
+#include "hil/ingest/ingest.h"
+#include "hil/metrics/ride_metrics.h"
+#include "hil/model/quarter_car_plant.h"
+#include "hil/model/sensor_model.h"
+#include "hil/road/road.h"
+#include "hil/sim/control_stack.h"
+#include "hil/sim/run_row.h"
+
+namespace hil::sim {
+
+/// Builds the metrics accumulator a scenario's run reports with.
+metrics::MetricsParams metrics_params_for(const config::Scenario& scenario);
+
+/// Adds one row to a metrics accumulator (shared by sim, rig and bag export).
+void add_row(metrics::RideMetrics& metrics, const RunRow& row, double static_tyre_load_n);
+
+struct SimResult {
+  std::size_t steps = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  metrics::RideSummary metrics;
+  std::uint64_t rejected_frames = 0;
+  std::uint64_t rejected_gains = 0;
+  /// Simulated seconds per wall-clock second.
+  double real_time_factor() const { return wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0; }
+};
+
+class Simulator {
+ public:
+  using RowSink = std::function<void(const RunRow&)>;
+  using Progress = std::function<void(double sim_t_s, double fraction)>;
+
+  /// @throws ConfigError / std::invalid_argument on an invalid scenario.
+  explicit Simulator(const config::Scenario& scenario);
+
+  /// Runs the whole scenario, calling `sink` per row (may be empty).
+  SimResult run(const RowSink& sink = {}, const Progress& progress = {});
+
+  const config::Scenario& scenario() const { return scenario_; }
+
+ private:
+  config::Scenario scenario_;
+  std::unique_ptr<road::Road> road_;
+  model::QuarterCarPlant plant_;
+  model::SensorModel sensors_;
+  ingest::Ingest ingest_;
+  ControlStack stack_;
+};
+
+}  // namespace hil::sim

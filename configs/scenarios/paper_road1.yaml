@@ -1,0 +1,15 @@
+# Road 1 of the paper (eq. 38): two half-sine pieces with jumps at 0.3, 1.8
+# and 4.8 s, over 7 s. The cascade DSMC with this project's fixed gains.
+name: paper_road1
+description: "Paper road 1 (eq. 38), printed (no tyre filter)"
+duration: 7.0
+sim:
+  rate_hz: 1000
+  plant_step: 1.0e-4
+road:
+  type: paper1
+  filter:
+    enabled: false
+controller:
+  mode: fixed
+  gains_preset: recommended
