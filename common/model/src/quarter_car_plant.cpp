@@ -29,17 +29,29 @@ EffectiveRoad effective_road(const PlantParams& params, const PlantVector& x, co
   return {road_raw.z_r_m, road_raw.dz_r_mps};
 }
 
-PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, double i_sv_m,
+PlantCoefficients::PlantCoefficients(const PlantParams& p)
+    : params(p),
+      inv_m_s(1.0 / p.vehicle.m_s_kg),
+      inv_m_u(1.0 / p.vehicle.m_u_kg),
+      inv_tau(1.0 / p.actuator.tau_s),
+      inv_A_p(1.0 / p.actuator.A_p_m2),
+      alpha_A_p2(p.actuator.alpha_npm5 * p.actuator.A_p_m2 * p.actuator.A_p_m2),
+      gamma_A_p(p.actuator.gamma * p.actuator.A_p_m2),
+      force_limit(p.actuator.force_limit_n()),
+      filter_w(2.0 * std::numbers::pi * p.road_filter.cutoff_hz),
+      filter_w2(filter_w * filter_w) {}
+
+PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
                              const road::RoadPoint& road_raw, double x_v_anchor) {
+  const PlantParams& params = c.params;
   const VehicleParams& v = params.vehicle;
   const ActuatorParams& a = params.actuator;
   PlantVector dx = PlantVector::Zero();
 
   // Road filter (critically damped second order), driven by the raw road.
   if (params.road_filter.enabled) {
-    const double w = 2.0 * std::numbers::pi * params.road_filter.cutoff_hz;
     dx[kZrf] = x[kDzrf];
-    dx[kDzrf] = w * w * (road_raw.z_r_m - x[kZrf]) - 2.0 * w * x[kDzrf];
+    dx[kDzrf] = c.filter_w2 * (road_raw.z_r_m - x[kZrf]) - 2.0 * c.filter_w * x[kDzrf];
   }
   const EffectiveRoad road = effective_road(params, x, road_raw);
 
@@ -50,29 +62,33 @@ PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, do
     const double f_susp = v.b_s_nspm * susp_vel + v.k_s_npm * (x[kZs] - x[kZu]);
     const double f_tyre = v.b_t_nspm * (road.dz_r_mps - x[kDzu]) + v.k_t_npm * (road.z_r_m - x[kZu]);
     dx[kZs] = x[kDzs];
-    dx[kDzs] = (-f_susp + f_a) / v.m_s_kg;                 // (1)
+    dx[kDzs] = (-f_susp + f_a) * c.inv_m_s;                 // (1)
     dx[kZu] = x[kDzu];
-    dx[kDzu] = (f_susp - f_a + f_tyre) / v.m_u_kg;         // (2)
+    dx[kDzu] = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
   }
 
   // Servo valve (3), with the command clipped to the stroke and end stops.
   const double i_sv = std::clamp(i_sv_m, -a.spool_stroke_m, a.spool_stroke_m);
-  dx[kXsp] = stop_at_limits(x[kXsp], (i_sv - x[kXsp]) / a.tau_s, a.spool_stroke_m);
+  dx[kXsp] = stop_at_limits(x[kXsp], (i_sv - x[kXsp]) * c.inv_tau, a.spool_stroke_m);
 
   // Actuator (4): the opening past the play sets flow and its direction.
   if (params.actuator_active) {
     const double x_v = valve_opening_m(a, x_v_anchor, x[kXsp]);
-    const double pressure_margin_pa = std::max(0.0, a.P_s_pa - sgn(x_v) * f_a / a.A_p_m2);
-    const double df_a = -a.alpha_npm5 * a.A_p_m2 * a.A_p_m2 * susp_vel - a.beta_per_s * f_a +
-                        a.gamma * a.A_p_m2 * x_v * std::sqrt(pressure_margin_pa);
-    dx[kFa] = stop_at_limits(f_a, df_a, a.force_limit_n());
+    const double pressure_margin_pa = std::max(0.0, a.P_s_pa - sgn(x_v) * f_a * c.inv_A_p);
+    const double df_a = -c.alpha_A_p2 * susp_vel - a.beta_per_s * f_a +
+                        c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
+    dx[kFa] = stop_at_limits(f_a, df_a, c.force_limit);
   }
   return dx;
 }
 
+PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, double i_sv_m,
+                             const road::RoadPoint& road_raw, double x_v_anchor) {
+  return plant_derivative(PlantCoefficients(params), x, i_sv_m, road_raw, x_v_anchor);
+}
+
 QuarterCarPlant::QuarterCarPlant(const PlantParams& params, const road::Road& road)
-    : params_(params), road_(&road) {
-  throw_if_any(params_.validate(), "plant parameters");
+    : params_(params), coeff_((throw_if_any(params.validate(), "plant parameters"), params)), road_(&road) {
   reset();
 }
 
@@ -121,10 +137,10 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) {
     const double t1 = (k + 1 == n) ? t_begin + dt_s : t_begin + h * (k + 1);
     const road::RoadPoint rm = road_->sample(t0 + 0.5 * h);
     const road::RoadPoint r1 = road_->sample(t1);
-    const PlantVector k1 = plant_derivative(params_, x_, i_sv_m, r0, x_v_);
-    const PlantVector k2 = plant_derivative(params_, x_ + (0.5 * h) * k1, i_sv_m, rm, x_v_);
-    const PlantVector k3 = plant_derivative(params_, x_ + (0.5 * h) * k2, i_sv_m, rm, x_v_);
-    const PlantVector k4 = plant_derivative(params_, x_ + h * k3, i_sv_m, r1, x_v_);
+    const PlantVector k1 = plant_derivative(coeff_, x_, i_sv_m, r0, x_v_);
+    const PlantVector k2 = plant_derivative(coeff_, x_ + (0.5 * h) * k1, i_sv_m, rm, x_v_);
+    const PlantVector k3 = plant_derivative(coeff_, x_ + (0.5 * h) * k2, i_sv_m, rm, x_v_);
+    const PlantVector k4 = plant_derivative(coeff_, x_ + h * k3, i_sv_m, r1, x_v_);
     x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     project_onto_limits();
     r0 = r1;
@@ -134,7 +150,7 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) {
 
 PlantTruth QuarterCarPlant::truth() const {
   const road::RoadPoint raw = road_->sample(t_s_);
-  const PlantVector dx = plant_derivative(params_, x_, i_sv_applied_m_, raw, x_v_);
+  const PlantVector dx = plant_derivative(coeff_, x_, i_sv_applied_m_, raw, x_v_);
   const EffectiveRoad road = effective_road(params_, x_, raw);
   const VehicleParams& v = params_.vehicle;
   PlantTruth out;

@@ -46,7 +46,24 @@ struct EffectiveRoad {
   double dz_r_mps;
 };
 
+/// The plant's parameters folded into the products and inverses the ODE
+/// uses, computed once (the right-hand side runs ~280 000 times per simulated
+/// 7 s, and divisions dominate it otherwise).
+struct PlantCoefficients {
+  explicit PlantCoefficients(const PlantParams& params);
+  PlantParams params;
+  double inv_m_s, inv_m_u, inv_tau, inv_A_p;
+  double alpha_A_p2;   ///< α A_p², the oil column's stiffness [N/m]
+  double gamma_A_p;    ///< γ A_p
+  double force_limit;  ///< P_s A_p
+  double filter_w, filter_w2;
+};
+
 /// Right-hand side of the plant ODE. Pure: no state besides its arguments.
+PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
+                             const road::RoadPoint& road_raw, double x_v_anchor);
+
+/// Same, from the parameters (builds the coefficients: for tests and tools).
 /// @param x_v_anchor  play operator output at the start of the sub-step
 PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, double i_sv_m,
                              const road::RoadPoint& road_raw, double x_v_anchor);
@@ -87,6 +104,7 @@ class QuarterCarPlant {
   void project_onto_limits();
 
   PlantParams params_;
+  PlantCoefficients coeff_;
   const road::Road* road_;
   PlantVector x_ = PlantVector::Zero();
   double x_v_ = 0.0;          ///< play operator memory (output at the last sub-step boundary)
