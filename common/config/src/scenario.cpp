@@ -274,6 +274,15 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& where, const 
   sc.ingest.sample_period_s = sc.sim.period_s();
   derive_controller_model(sc);
   reader.add(sc.validate());
+  // Build the road once: a table file that is missing or malformed must stop
+  // the load, not the run.
+  if (sc.road.validate().empty()) {
+    try {
+      (void)road::make_road(sc.road);
+    } catch (const std::invalid_argument& e) {
+      top.child("road").add_problem("file", sc.road.table.file, e.what());
+    }
+  }
   reader.finish();
   return sc;
 }

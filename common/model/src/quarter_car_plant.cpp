@@ -125,7 +125,10 @@ void QuarterCarPlant::project_onto_limits() {
   x_v_ = valve_opening_m(a, x_v_, x_[kXsp]);
 }
 
-void QuarterCarPlant::advance(double i_sv_m, double dt_s) {
+void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t_s_ + dt_s); }
+
+void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
+  const double dt_s = t_end_s - t_s_;
   i_sv_applied_m_ = i_sv_m;
   const int n = substeps_for(dt_s);
   const double h = dt_s / n;
@@ -134,7 +137,7 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) {
   for (int k = 0; k < n; ++k) {
     // Time from the step's start, not accumulated, so lockstep and sim agree bit for bit.
     const double t0 = t_begin + h * k;
-    const double t1 = (k + 1 == n) ? t_begin + dt_s : t_begin + h * (k + 1);
+    const double t1 = (k + 1 == n) ? t_end_s : t_begin + h * (k + 1);
     const road::RoadPoint rm = road_->sample(t0 + 0.5 * h);
     const road::RoadPoint r1 = road_->sample(t1);
     const PlantVector k1 = plant_derivative(coeff_, x_, i_sv_m, r0, x_v_);
@@ -145,7 +148,7 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) {
     project_onto_limits();
     r0 = r1;
   }
-  t_s_ = t_begin + dt_s;
+  t_s_ = t_end_s;
 }
 
 PlantTruth QuarterCarPlant::truth() const {

@@ -68,7 +68,7 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
     const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
     add_row(metrics, row, static_load);
     if (sink) sink(row);
-    plant_.advance(applied, dt);
+    plant_.advance_to(applied, static_cast<double>(k + 1) * dt);
 
     if (progress && sim.progress_interval_s > 0.0) {
       const auto now = std::chrono::steady_clock::now();

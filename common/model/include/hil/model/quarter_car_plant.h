@@ -90,6 +90,11 @@ class QuarterCarPlant {
   /// Integrates over dt_s with i_sv held. Real-time safe: no allocation.
   void advance(double i_sv_m, double dt_s);
 
+  /// Integrates up to the absolute time t_end_s with i_sv held. Callers that
+  /// step on a fixed grid pass t_end = (k+1)·dt computed from the step index,
+  /// so time is never accumulated and every process agrees on it bit for bit.
+  void advance_to(double i_sv_m, double t_end_s);
+
   /// Ground truth at the current time (accelerations from the ODE right-hand side).
   PlantTruth truth() const;
 

@@ -1,0 +1,1 @@
+hil_add_gtest(NAME test_config SOURCES test_scenario.cpp LIBS hil_config)

@@ -1,0 +1,139 @@
+// Every configuration error names the key and the file, and nothing runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "hil/config/scenario.h"
+
+namespace hil::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ScenarioFile : public ::testing::Test {
+ protected:
+  std::string write(const std::string& text, const std::string& name = "s.yaml") {
+    dir_ = fs::temp_directory_path() / ("hil_cfg_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  /// The error text of loading `text`, or "" if it loads.
+  std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+    const std::string path = write(text);
+    try {
+      load_scenario(path, sets);
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "message must name the file: " << e.what();
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(ScenarioFile, ShippedScenariosLoad) {
+  for (const char* name : {"paper_road1", "paper_road2_step", "bump", "iso8608_c"}) {
+    const auto sc = load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml");
+    EXPECT_EQ(sc.name, name);
+    EXPECT_EQ(sc.controller.mode, ControllerMode::fixed);
+  }
+}
+
+TEST_F(ScenarioFile, DefaultsAreTable1AndTauOneThirtieth) {
+  const auto sc = load_scenario(write("road: {type: paper1}\n"));
+  EXPECT_EQ(sc.plant.vehicle.m_s_kg, 240.0);
+  EXPECT_EQ(sc.plant.vehicle.k_t_npm, 124600.0);
+  EXPECT_EQ(sc.plant.actuator.alpha_npm5, 4.51e13);
+  EXPECT_DOUBLE_EQ(sc.plant.actuator.tau_s, 1.0 / 30.0);
+  EXPECT_EQ(sc.sim.rate_hz, 1000.0);
+  EXPECT_EQ(sc.plant.integrator.max_step_s, 1e-4);
+  EXPECT_EQ(sc.controller.mode, ControllerMode::passive);
+  EXPECT_FALSE(sc.plant.actuator_active);  // passive: f_a ≡ 0
+}
+
+TEST_F(ScenarioFile, UnknownKeyIsNamed) {
+  const auto e = error_of("vehicle:\n  m_ss: 240\n");
+  EXPECT_NE(e.find("vehicle.m_ss"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, WrongTypeIsNamed) {
+  const auto e = error_of("vehicle:\n  m_s: heavy\nactuator:\n  backlash: maybe\n");
+  EXPECT_NE(e.find("vehicle.m_s = heavy: must be a number"), std::string::npos) << e;
+  EXPECT_NE(e.find("actuator.backlash = maybe: must be true or false"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, OutOfRangeValuesAreNamedAllAtOnce) {
+  const auto e = error_of("vehicle:\n  m_s: -240\nactuator:\n  tau: 0\nsim:\n  rate_hz: 0.5\n");
+  EXPECT_NE(e.find("vehicle.m_s = -240"), std::string::npos) << e;
+  EXPECT_NE(e.find("actuator.tau = 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("sim.rate_hz = 0.5"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, MissingFileAndSyntaxError) {
+  EXPECT_THROW(load_scenario("/nonexistent/dir/x.yaml"), ConfigError);
+  try {
+    load_scenario("/nonexistent/dir/x.yaml");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.yaml: cannot open"), std::string::npos);
+  }
+  const auto e = error_of("vehicle: [unclosed\n");
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, RoadErrorsAreNamed) {
+  EXPECT_NE(error_of("road: {type: moon}\n").find("road.type"), std::string::npos);
+  EXPECT_NE(error_of("road: {type: step, height_m: 5}\n").find("road.height_m"), std::string::npos);
+  EXPECT_NE(error_of("road: {type: step, iso_class: C}\n").find("road.iso_class"), std::string::npos);
+  const auto e = error_of("road: {type: table, file: missing.csv}\n");
+  EXPECT_NE(e.find("missing.csv"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, OverridesApplyAndAreChecked) {
+  const std::string path = write("road: {type: paper1}\ncontroller: {mode: fixed}\n");
+  const auto sc = load_scenario(path, {"vehicle.m_s=300", "controller.gains.lambda1=25", "road.filter.enabled=true"});
+  EXPECT_EQ(sc.plant.vehicle.m_s_kg, 300.0);
+  EXPECT_EQ(sc.controller.gains.lambda1, 25.0);
+  EXPECT_TRUE(sc.plant.road_filter.enabled);
+  // The controller's model follows the plant, times the model-error factors.
+  const auto sc2 = load_scenario(path, {"controller.model_error.m_s=1.2"});
+  EXPECT_DOUBLE_EQ(sc2.controller.control.force.vehicle.m_s_kg, 288.0);
+  EXPECT_EQ(sc2.plant.vehicle.m_s_kg, 240.0);
+  try {
+    load_scenario(path, {"vehicle.mass=3"});
+    FAIL() << "unknown override accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.mass"), std::string::npos);
+  }
+  EXPECT_THROW(load_scenario(path, {"no_equals_sign"}), ConfigError);
+}
+
+TEST_F(ScenarioFile, NonHurwitzGainsAreRejected) {
+  const auto e = error_of("controller:\n  mode: fixed\n  gains: {lambda2: -6, lambda5: 0}\n");
+  EXPECT_NE(e.find("controller.gains.lambda2"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.gains.lambda5"), std::string::npos) << e;
+}
+
+TEST_F(ScenarioFile, ModeRequirements) {
+  EXPECT_NE(error_of("controller: {mode: open_loop}\n").find("controller.open_loop.file"), std::string::npos);
+  EXPECT_NE(error_of("controller: {mode: type2}\n").find("controller.tuner.weights"), std::string::npos);
+  EXPECT_NE(error_of("controller: {mode: adaptive}\n").find("controller.mode"), std::string::npos);
+  EXPECT_NE(error_of("sim: {plant_step: 0.002}\n").find("sim.plant_step"), std::string::npos);
+}
+
+TEST_F(ScenarioFile, RelativePathsResolveAgainstTheScenario) {
+  const std::string path = write("road: {type: table, file: road.csv}\n");
+  std::ofstream(dir_ / "road.csv") << "t,z_r\n0,0\n1,0.01\n";
+  const auto sc = load_scenario(path);
+  EXPECT_EQ(sc.road.table.file, (dir_ / "road.csv").lexically_normal().string());
+}
+
+}  // namespace
+}  // namespace hil::config
