@@ -7,3 +7,4 @@ add_library(hil_road
   src/table.cpp)
 target_include_directories(hil_road PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 hil_target_defaults(hil_road)
+target_link_libraries(hil_road PUBLIC hil_core)

@@ -220,7 +220,7 @@ Problems Scenario::validate() const {
   add(plant.validate());
   add(sensors.validate());
   add(ingest.validate());
-  for (const auto& rp : road.validate()) p.push_back({rp.key, rp.value, rp.why});
+  add(road.validate());
   add(controller.model_error.validate("controller.model_error"));
   if (controller.uses_cascade()) {
     add(control::validate_gains(controller.gains, "controller.gains"));

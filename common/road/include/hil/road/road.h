@@ -38,6 +38,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hil/core/problems.h"
+
 namespace hil::road {
 
 /// Road height and its rate at one instant.
@@ -57,13 +59,8 @@ class Road {
   virtual std::string describe() const = 0;
 };
 
-/// One invalid parameter: its configuration key, the offending value as text,
-/// and why it is refused.
-struct Problem {
-  std::string key;    ///< e.g. "road.height_m"
-  std::string value;  ///< e.g. "nan"
-  std::string why;    ///< e.g. "must be finite"
-};
+/// One invalid parameter (key, offending value, why): the project-wide type.
+using Problem = ::hil::Problem;
 
 enum class RoadType : std::uint8_t { paper1, step, bump, sine, iso8608, table };
 
