@@ -69,9 +69,14 @@ PlantState Ingest::process(const SensorFrame& frame) {
   std::uint32_t mask = 0;
   bool non_finite = false;
   bool out_of_range = false;
+  const bool velocities_measured = params_.velocity_source == VelocitySource::measured;
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
     const auto& c = params_.calibration.channels[i];
     v[i] = c.gain * frame.raw[i] + c.offset;
+    // A rig without velocity sensors reports anything on those channels: not checked, not used.
+    const bool velocity_channel = i == static_cast<std::size_t>(SensorChannel::body_vel) ||
+                                  i == static_cast<std::size_t>(SensorChannel::wheel_vel);
+    if (velocity_channel && !velocities_measured) continue;
     if (!std::isfinite(v[i])) {
       mask |= 1u << i;
       non_finite = true;
