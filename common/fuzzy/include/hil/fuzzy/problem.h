@@ -8,14 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "hil/core/problems.h"
+
 namespace hil::fuzzy {
 
-/// A rejected setting: which key, the offending value (as text), and why.
-struct Problem {
-  std::string key;    ///< dotted path of the setting, e.g. "gain_ranges.lambda1.lo"
-  std::string value;  ///< the value found, formatted for a human
-  std::string why;    ///< what is wrong and what is expected
-};
+/// A rejected setting (key, offending value, why): the project-wide type.
+using Problem = ::hil::Problem;
 
 /// Joins problems into one message ("key = value: why; ...") for an exception.
 std::string describe(const std::vector<Problem>& problems);
