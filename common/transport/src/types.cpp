@@ -1,0 +1,43 @@
+#include "hil/transport/types.h"
+
+namespace hil::transport {
+
+std::string_view to_string(hil_idl::ProcessState state) noexcept {
+  switch (state) {
+    case hil_idl::PROCESS_STARTING:
+      return "starting";
+    case hil_idl::PROCESS_RUNNING:
+      return "running";
+    case hil_idl::PROCESS_PAUSED:
+      return "paused";
+    case hil_idl::PROCESS_DEGRADED:
+      return "degraded";
+    case hil_idl::PROCESS_SAFE_STATE:
+      return "safe_state";
+    case hil_idl::PROCESS_STOPPED:
+      return "stopped";
+  }
+  return "?";
+}
+
+std::string_view to_string(hil_idl::RigCommandKind kind) noexcept {
+  switch (kind) {
+    case hil_idl::RIG_CMD_START:
+      return "start";
+    case hil_idl::RIG_CMD_STOP:
+      return "stop";
+    case hil_idl::RIG_CMD_PAUSE:
+      return "pause";
+    case hil_idl::RIG_CMD_RESUME:
+      return "resume";
+    case hil_idl::RIG_CMD_RECORD_START:
+      return "record_start";
+    case hil_idl::RIG_CMD_RECORD_STOP:
+      return "record_stop";
+    case hil_idl::RIG_CMD_SHUTDOWN:
+      return "shutdown";
+  }
+  return "?";
+}
+
+}  // namespace hil::transport
