@@ -11,5 +11,8 @@ function(hil_add_gtest)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # A ;-list would be split into separate PROPERTIES arguments (only the first
+  # label would stick): escape it so LABELS receives the whole list.
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${_labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
