@@ -1,0 +1,11 @@
+# Force loop, valve loop (dynamic SMC and the ordinary-SMC comparator), gains.
+# Plain C++: no DDS, no I/O, no logging.
+add_library(hil_control
+  src/control_params.cpp
+  src/controller_model.cpp
+  src/gains.cpp
+  src/force_loop.cpp
+  src/valve_loop.cpp)
+hil_target_defaults(hil_control)
+target_include_directories(hil_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hil_control PUBLIC hil_core hil_model)
