@@ -127,6 +127,7 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
 
   const Section f = s.child("force_loop");
   c.control.force.f_dis_bound_mps2 = f.get_double("f_dis_bound_mps2", c.control.force.f_dis_bound_mps2);
+  c.control.force.midpoint_correction = f.get_bool("midpoint_correction", c.control.force.midpoint_correction);
   const Section aw = f.child("anti_windup");
   auto& a = c.control.force.anti_windup;
   a.force_limit_margin = aw.get_double("force_limit_margin", a.force_limit_margin);
@@ -141,6 +142,11 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
   vl.deadband_crossing_time_s = v.get_double("deadband_crossing_time_s", vl.deadband_crossing_time_s);
   vl.deadband_rate_band_mps = v.get_double("deadband_rate_band_mps", vl.deadband_rate_band_mps);
   vl.ordinary_phi_nps = v.get_double("ordinary_phi_nps", vl.ordinary_phi_nps);
+  vl.predict_mechanics = v.get_bool("predict_mechanics", vl.predict_mechanics);
+  vl.reaching_rate_per_s = v.get_double("reaching_rate_per_s", vl.reaching_rate_per_s);
+  vl.disturbance_gain = v.get_double("disturbance_gain", vl.disturbance_gain);
+  vl.spool_adaptation_memory_s = v.get_double("spool_adaptation_memory_s", vl.spool_adaptation_memory_s);
+  vl.spool_adaptation_min_step_m = v.get_double("spool_adaptation_min_step_m", vl.spool_adaptation_min_step_m);
 
   const Section me = s.child("model_error");
   c.model_error.m_s = me.get_double("m_s", c.model_error.m_s);
