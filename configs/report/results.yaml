@@ -1,0 +1,146 @@
+# The results matrix behind docs/results.md: `hil report` runs every cell in
+# process (hil::sim::Simulator, one instance per run, in parallel) and writes
+# the page; `hil report --check` reruns it and fails if a number on the page
+# is stale.
+#
+# Format (every key is checked; an unknown key is an error):
+#   title, intro        page title and markdown under the generated header
+#   figure_size         [width, height] of the figures in pixels (default [800, 500])
+#   figure_terminal     gnuplot terminal of the figures: auto (pngcairo if available, else png),
+#                       pngcairo (antialiased, ~8x larger files) or png
+#   overrides           `--set` list applied to every case
+#   metrics             metric columns of every table (short or full hil_metrics names:
+#                       rms_body_accel or rms_body_accel_mps2); default: rms_body_accel,
+#                       rms_wk_body_accel, peak_body_accel, peak_z_s, max_susp_travel,
+#                       peak_tyre_load_ratio, peak_f_a, chattering_index, time_at_force_limit
+#   ratios, reference   metrics also shown divided by the `reference` column's value on the same road
+#   columns             the controller columns of every table: {label, overrides}
+#   tables              each {title, description, roads: [{label, scenario, overrides, omit}],
+#                       and optionally its own columns, metrics, ratios, reference, and
+#                       figures: [{road, name, signals, columns, tmin, tmax}]}
+# A cell runs `hil sim --config <road's scenario>` with the overrides in this order:
+# matrix-wide, road, column, then the command line's --set. Scenario paths are
+# relative to this file. A road's `omit` lists columns not shown on that road
+# (the reference column still runs for the ratios). Labels must not contain '|'.
+#
+# Adding a controller (e.g. the type-2 tuner once trained weights exist) is one
+# entry under `columns`:
+#   - label: type-2 DSMC
+#     overrides: [controller.mode=type2, controller.tuner.weights=<name or path>]
+
+title: Results
+
+intro: |
+  The cascade dynamic sliding-mode controller (DSMC) of the paper against the passive suspension and
+  the ordinary SMC comparator, on the paper's two roads (as printed, and through the tyre-enveloping
+  filter), a cosine bump and an ISO 8608 class C road. The paper's type-1 / type-2 fuzzy-tuned
+  columns are added once trained tuner weights exist.
+
+figure_size: [800, 500]
+# The figures are committed with the page and regenerated with it: the png
+# terminal keeps each about 10 kB (pngcairo: ~80 kB).
+figure_terminal: png
+
+metrics: [rms_body_accel, rms_wk_body_accel, peak_body_accel, peak_z_s, max_susp_travel,
+          peak_tyre_load_ratio, peak_f_a, chattering_index, time_at_force_limit]
+ratios: [rms_body_accel, rms_wk_body_accel, peak_z_s]
+reference: passive
+
+columns:
+  - label: passive
+    overrides: [controller.mode=passive]
+  - label: DSMC, paper gains
+    overrides: [controller.mode=fixed, controller.gains_preset=paper]
+  - label: DSMC, recommended gains
+    overrides: [controller.mode=fixed, controller.gains_preset=recommended]
+  - label: ordinary SMC
+    overrides: [controller.mode=fixed, controller.gains_preset=recommended, controller.valve_law=ordinary]
+
+tables:
+  - title: Roads
+    description: |
+      The paper's road 1 (eq. 38, figures 6-10) and road 2 (a 10 cm step, figures 11-15), each as
+      printed (the wheel follows every jump) and through the tyre-enveloping filter; a 5 cm cosine
+      bump; ISO 8608 class C at 72 km/h (20 s, seed 1).
+    roads:
+      - label: road 1, printed
+        scenario: ../scenarios/paper_road1.yaml
+      - label: road 1, tyre filter
+        scenario: ../scenarios/paper_road1.yaml
+        overrides: [road.filter.enabled=true]
+      - label: road 2 step, printed
+        scenario: ../scenarios/paper_road2_step.yaml
+      - label: road 2 step, tyre filter
+        scenario: ../scenarios/paper_road2_step.yaml
+        overrides: [road.filter.enabled=true]
+      - label: bump
+        scenario: ../scenarios/bump.yaml
+      - label: ISO 8608 C, 72 km/h
+        scenario: ../scenarios/iso8608_c.yaml
+    figures:
+      - road: road 1, printed
+        name: road1
+        signals: [road, z_s, dz_s, ddz_s, i_sv, force]
+      - road: road 2 step, printed
+        name: road2_step
+        signals: [road, z_s, dz_s, ddz_s, i_sv, force]
+
+  - title: Robustness to model error
+    description: |
+      The controllers' model of the plant off by ±20 % in the sprung mass m_s and the suspension
+      stiffness k_s, and by ±50 % in the valve time constant τ (`controller.model_error.*` is the
+      model's value over the plant's). The plant is unchanged, so passive is shown on the nominal
+      rows only; the ratios of every row are to it.
+    roads:
+      - label: bump, nominal model
+        scenario: ../scenarios/bump.yaml
+      - label: bump, m_s +20 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.m_s=1.2]
+        omit: [passive]
+      - label: bump, m_s −20 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.m_s=0.8]
+        omit: [passive]
+      - label: bump, k_s +20 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.k_s=1.2]
+        omit: [passive]
+      - label: bump, k_s −20 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.k_s=0.8]
+        omit: [passive]
+      - label: bump, τ +50 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.tau=1.5]
+        omit: [passive]
+      - label: bump, τ −50 %
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.model_error.tau=0.5]
+        omit: [passive]
+      - label: ISO C, nominal model
+        scenario: ../scenarios/iso8608_c.yaml
+      - label: ISO C, m_s +20 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.m_s=1.2]
+        omit: [passive]
+      - label: ISO C, m_s −20 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.m_s=0.8]
+        omit: [passive]
+      - label: ISO C, k_s +20 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.k_s=1.2]
+        omit: [passive]
+      - label: ISO C, k_s −20 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.k_s=0.8]
+        omit: [passive]
+      - label: ISO C, τ +50 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.tau=1.5]
+        omit: [passive]
+      - label: ISO C, τ −50 %
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.model_error.tau=0.5]
+        omit: [passive]
