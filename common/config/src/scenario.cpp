@@ -1,5 +1,6 @@
 #include "hil/config/scenario.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -115,8 +116,30 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
   if (mode == "type1") c.mode = ControllerMode::type1;
   if (mode == "type2") c.mode = ControllerMode::type2;
 
-  c.gains_preset = s.get_choice("gains_preset", c.gains_preset, {"paper", "recommended"});
+  c.gains_preset = s.get_string("gains_preset", c.gains_preset);
   c.gains = c.gains_preset == "paper" ? control::paper_initial_gains() : control::recommended_fixed_gains();
+  if (c.gains_preset != "paper" && c.gains_preset != "recommended") {
+    const std::string file = find_gains_preset(c.gains_preset, base_dir);
+    if (file.empty()) {
+      s.add_problem("gains_preset", c.gains_preset,
+                    "unknown preset: paper | recommended | a name with a file <scenario dir>/../gains/<name>.yaml "
+                    "or configs/gains/<name>.yaml");
+    } else {
+      try {
+        c.gains = load_gains_file(file, c.gains);
+      } catch (const std::exception& e) {
+        s.add_problem("gains_preset", c.gains_preset, e.what());
+      }
+    }
+  }
+  c.gains_file = resolve(base_dir, s.get_string("gains_file", c.gains_file));
+  if (!c.gains_file.empty()) {
+    try {
+      c.gains = load_gains_file(c.gains_file, c.gains);
+    } catch (const std::exception& e) {
+      s.add_problem("gains_file", c.gains_file, e.what());
+    }
+  }
   read_gains(s.child("gains"), c.gains);
 
   const std::string accel = s.get_choice("wheel_accel_source", "measured", {"measured", "model"});
@@ -183,6 +206,34 @@ void derive_controller_model(Scenario& sc) {
 }
 
 }  // namespace
+
+Gains load_gains_file(const std::string& path, const Gains& base) {
+  YAML::Node root = load_yaml_file(path);
+  YamlReader reader(root, path);
+  Section top = reader.root();
+  for (const char* key : {"name", "description", "tuned_on", "command", "metrics"}) top.accept(key);
+  Gains g = base;
+  if (!top.has("gains")) top.add_problem("gains", "", "a gains file needs a `gains:` block");
+  read_gains(top.child("gains"), g);
+  reader.add(control::validate_gains(g, "gains"));
+  reader.finish();
+  return g;
+}
+
+std::string find_gains_preset(const std::string& name, const std::string& scenario_dir) {
+  if (name.empty()) return "";
+  for (char ch : name) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return "";
+  }
+  std::vector<fs::path> candidates;
+  if (!scenario_dir.empty()) candidates.push_back(fs::path(scenario_dir) / ".." / "gains" / (name + ".yaml"));
+  candidates.push_back(fs::path("configs") / "gains" / (name + ".yaml"));
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+  }
+  return "";
+}
 
 const char* to_string(ControllerMode mode) {
   switch (mode) {

@@ -44,7 +44,14 @@ struct TunerConfig {
 
 struct ControllerConfig {
   ControllerMode mode = ControllerMode::passive;
-  std::string gains_preset = "recommended";  ///< paper | recommended, then `gains:` overrides
+  /// paper | recommended (built in, gains.h) | any other name: the gains file
+  /// `<scenario dir>/../gains/<name>.yaml`, else `configs/gains/<name>.yaml`
+  /// (from the working directory), e.g. `best_iso` written by `hil tune`.
+  /// Order of application: preset, then `gains_file:`, then `gains:` overrides.
+  std::string gains_preset = "recommended";
+  /// Optional gains file (YAML, see load_gains_file), relative to the scenario's
+  /// directory; applied over the preset. Empty = none.
+  std::string gains_file;
   Gains gains;                               ///< initial (tuned modes) or fixed gains
   control::ControlParams control;            ///< loop parameters; model copies from the plant × model_error
   ModelErrorFactors model_error;
@@ -56,5 +63,16 @@ struct ControllerConfig {
   }
   bool uses_tuner() const { return mode == ControllerMode::type1 || mode == ControllerMode::type2; }
 };
+
+/// Reads a gains file: a YAML map with a `gains:` block of any of lambda1..lambda5,
+/// eps_force, phi_force, eps_valve, phi_valve (missing fields keep `base`), plus
+/// the descriptive keys `name`, `description`, `tuned_on`, `command`, `metrics`
+/// (free-form, ignored here). Any other key is an error.
+/// @throws ConfigError naming the file and every problem.
+Gains load_gains_file(const std::string& path, const Gains& base);
+
+/// The file a non-built-in preset name refers to (see ControllerConfig::gains_preset),
+/// or "" if none exists. Names are [A-Za-z0-9_-]+.
+std::string find_gains_preset(const std::string& name, const std::string& scenario_dir);
 
 }  // namespace hil::config
