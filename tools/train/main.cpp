@@ -46,7 +46,7 @@ struct Options {
   int sample_every = 20;
   double recurrent_noise = 1.0;
   train::NetOptions net;
-  double online_lr = 0.05;
+  double online_lr = 0.005;
   double online_max_step = 1e-3;
 };
 
@@ -159,6 +159,7 @@ int main(int argc, char** argv) {
     summary << "| case | held out | passive | fixed paper | fixed rec. | type-1 | type-2 | type-2 + online | "
                "type-2 < type-1 | type-2 < best fixed |\n|---|---|---|---|---|---|---|---|---|---|\n";
     nlohmann::json ref = nlohmann::json::object();
+    int claim[3] = {0, 0, 0};  // type-2 < type-1 < passive on RMS z_s, ż_s, z̈_s
     int t2_beats_t1 = 0, t2_beats_fixed = 0, ncases = 0, held_t2_t1 = 0, held_t2_fixed = 0, nheld = 0;
     for (const auto& ec : train::evaluation_cases()) {
       const auto& c = ec.condition;
@@ -197,6 +198,12 @@ int main(int argc, char** argv) {
       // Comparison on the cost J (lower is better); best fixed = min(paper, recommended).
       const double best_fixed = std::min(figs[1].cost, figs[2].cost);
       const bool a = figs[4].cost < figs[3].cost;
+      {
+        const double v[3][3] = {{figs[0].rms_z_s, figs[3].rms_z_s, figs[4].rms_z_s},
+                                {figs[0].rms_dz_s, figs[3].rms_dz_s, figs[4].rms_dz_s},
+                                {figs[0].rms_ddz_s, figs[3].rms_ddz_s, figs[4].rms_ddz_s}};
+        for (int m = 0; m < 3; ++m) claim[m] += (v[m][2] < v[m][1] && v[m][1] < v[m][0]) ? 1 : 0;
+      }
       const bool b = figs[4].cost < best_fixed;
       ++ncases;
       t2_beats_t1 += a;
@@ -253,7 +260,13 @@ int main(int argc, char** argv) {
         << summary.str() << "\n"
         << "type-2 < type-1 on " << t2_beats_t1 << "/" << ncases << " cases (held out: " << held_t2_t1 << "/"
         << nheld << "); type-2 < best fixed (paper, recommended) on " << t2_beats_fixed << "/" << ncases
-        << " (held out: " << held_t2_fixed << "/" << nheld << ").\n\n## Per case\n"
+        << " (held out: " << held_t2_fixed << "/" << nheld << ").\n\n"
+        << "The paper's claim type-2 < type-1 < passive holds on RMS body displacement in " << claim[0] << "/"
+        << ncases << " cases, on RMS body velocity in " << claim[1] << "/" << ncases
+        << ", on RMS body acceleration in " << claim[2] << "/" << ncases << ".\n\n"
+        << "The online rows use the myopic one-step cost ½ z̈_s[k+1]²: it is not the run cost J, and on the "
+           "rough roads it tends to raise J (see the \"type-2 + online\" column); online learning is therefore "
+           "off by default (controller.tuner.online: false).\n\n## Per case\n"
         << md.str();
     spdlog::info("wrote docs/tuner-results.md");
     return 0;
