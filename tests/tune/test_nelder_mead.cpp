@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "hil/tune/nelder_mead.h"
 
@@ -81,7 +82,7 @@ TEST(NelderMead, RespectsBudgetBoxAndNonFiniteCosts) {
     for (const auto& p : pts) {
       ++calls;
       EXPECT_GE(p[0], 2.0);
-      out.push_back(p[1] > 5.0 ? NAN : rosenbrock(p));  // NaN counts as +inf
+      out.push_back(p[1] > 5.0 ? std::numeric_limits<double>::quiet_NaN() : rosenbrock(p));  // NaN counts as +inf
     }
     return out;
   };
