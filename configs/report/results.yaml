@@ -33,8 +33,11 @@ title: Results
 intro: |
   The cascade dynamic sliding-mode controller (DSMC) of the paper against the passive suspension and
   the ordinary SMC comparator, on the paper's two roads (as printed, and through the tyre-enveloping
-  filter), a cosine bump and an ISO 8608 class C road. The paper's type-1 / type-2 fuzzy-tuned
-  columns are added once trained tuner weights exist.
+  filter), a cosine bump and an ISO 8608 class C road, with the gains tuned online by the trained
+  type-1 and type-2 fuzzy networks (`configs/tuners/`, trained by `hil train`). Per-road best fixed
+  gains (`hil tune`) and the feasibility analysis — why the valve's flow capacity (0.33 m/s of piston
+  speed at full stroke) makes the 40 % target unreachable on every road but the bump — are in
+  `docs/control-results.md`; the tuner comparison with held-out cases is in `docs/tuner-results.md`.
 
 figure_size: [800, 500]
 # The figures are committed with the page and regenerated with it: the png
@@ -55,6 +58,10 @@ columns:
     overrides: [controller.mode=fixed, controller.gains_preset=recommended]
   - label: ordinary SMC
     overrides: [controller.mode=fixed, controller.gains_preset=recommended, controller.valve_law=ordinary]
+  - label: type-1 tuned
+    overrides: [controller.mode=type1, controller.tuner.weights=type1_default]
+  - label: type-2 tuned
+    overrides: [controller.mode=type2, controller.tuner.weights=type2_default]
 
 tables:
   - title: Roads
