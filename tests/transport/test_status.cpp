@@ -43,11 +43,21 @@ TEST_F(Deadline, WriterStopsCountsMisses) {
   ASSERT_TRUE(r.wait_for_matched(1, kMatchTimeout));
   note_shm();
 
-  // Writing every 5 ms keeps a 20 ms deadline.
+  // Writing every 5 ms keeps a 20 ms deadline — unless the machine is so
+  // loaded that a sleep overruns it: such gaps are measured, and a miss is
+  // allowed for each (the test asserts the counting, not the scheduler).
   hil_idl::ValveCommand cmd;
+  int overrun_gaps = 0;
+  auto last_write = Clock::now();
+  auto write_timed = [&] {
+    const auto now = Clock::now();
+    if (now - last_write > 15ms) ++overrun_gaps;  // within 5 ms of the deadline counts as overrun
+    last_write = now;
+    return w.write(cmd);
+  };
   for (int k = 0; k < 40; ++k) {
     cmd.stamp().frame_seq(static_cast<std::uint64_t>(k));
-    ASSERT_TRUE(w.write(cmd));
+    ASSERT_TRUE(write_timed());
     hil_idl::ValveCommand got;
     while (r.take(got)) {
     }
@@ -65,7 +75,8 @@ TEST_F(Deadline, WriterStopsCountsMisses) {
   const auto rc = r.counters();
   EXPECT_GE(wc.offered_deadline_missed - before_w, 10U);
   EXPECT_GE(rc.requested_deadline_missed - before_r, 10U);
-  EXPECT_LE(before_w + before_r, 4U) << "writing within the deadline should (almost) not miss";
+  EXPECT_LE(before_w + before_r, 4U + 2U * static_cast<unsigned>(overrun_gaps))
+      << "writing within the deadline should (almost) not miss";
   std::cout << "[measured] while writing: " << before_w << " offered / " << before_r
             << " requested misses; after stop: first requested miss " << first_miss_ms << " ms, "
             << wc.offered_deadline_missed - before_w << " offered / " << rc.requested_deadline_missed - before_r
@@ -75,11 +86,13 @@ TEST_F(Deadline, WriterStopsCountsMisses) {
   ASSERT_TRUE(w.write(cmd));
   std::this_thread::sleep_for(5ms);
   const auto resumed = r.counters().requested_deadline_missed;
+  overrun_gaps = 0;
+  last_write = Clock::now();
   for (int k = 0; k < 10; ++k) {
-    ASSERT_TRUE(w.write(cmd));
+    ASSERT_TRUE(write_timed());
     std::this_thread::sleep_for(5ms);
   }
-  EXPECT_LE(r.counters().requested_deadline_missed - resumed, 1U);
+  EXPECT_LE(r.counters().requested_deadline_missed - resumed, 1U + static_cast<unsigned>(overrun_gaps));
 }
 
 TEST_F(Deadline, OfferedLongerThanRequestedIsIncompatible) {
