@@ -1,21 +1,35 @@
 #!/usr/bin/env bash
 # The README's first command: installs what is missing, builds, and runs the
 # main job — the multi-process DDS rig (plant, ingest, force controller, valve
-# controller, tuner) on the default scenario — then prints the result and
-# draws the figures. Outputs go to ./out/.
+# controller, tuner) on the default scenario — then prints the result table and
+# draws the figures, passive against active. Outputs go to ./out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
 mkdir -p out
+bin=./build/bin
 rig="${1:-configs/rigs/default.yaml}"
+scenario=configs/scenarios/paper_road1.yaml
+
+if [ -x "$bin/hil-launch" ] && [ -f "$rig" ]; then
+  scenario=$("$bin/hil" launch "$rig" --print-scenario)
+  echo
+  echo "== hil launch $rig: every rig process separate, over Fast DDS =="
+  "$bin/hil" launch "$rig" --out out/active.csv --metrics out/active_metrics.json
+  active_label="active (DDS rig)"
+else
+  # The distributed rig is not part of this build: say so, and run the very
+  # same control stack in one process instead.
+  echo
+  echo "== the DDS rig (hil launch) is not built in this version: running $scenario in one process (hil sim) =="
+  "$bin/hil" sim --config "$scenario" --out out/active.csv --metrics out/active_metrics.json
+  active_label="active (hil sim)"
+fi
+
 echo
-echo "== hil launch $rig (lockstep, every process separate, Fast DDS) =="
-./build/bin/hil launch "$rig" --out out/rig_run.csv --metrics out/rig_metrics.json
+echo "== the same scenario, passive suspension, for comparison =="
+"$bin/hil" sim --config "$scenario" --set controller.mode=passive --out out/passive.csv --metrics out/passive_metrics.json
+"$bin/hil" plot out/passive.csv out/active.csv --label passive --label "$active_label" --out out/figures
 echo
-echo "== the same scenario in one process (hil sim), passive for comparison =="
-scenario=$(./build/bin/hil launch "$rig" --print-scenario)
-./build/bin/hil sim --config "$scenario" --set controller.mode=passive --out out/passive.csv --metrics out/passive_metrics.json
-./build/bin/hil plot out/passive.csv out/rig_run.csv --label passive --label "active (rig)" --out out/figures
-echo
-echo "Results: out/rig_metrics.json, out/rig_run.csv, figures in out/figures/"
+echo "Results: out/active_metrics.json, out/passive_metrics.json, run CSVs in out/, figures in out/figures/"
