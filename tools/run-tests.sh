@@ -5,6 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
+# Independent readers used by tests (MCAP decoding, the monitor page), from npm.
+for js in tools/js tools/web; do
+  if [ -f "$js/install.sh" ]; then bash "$js/install.sh"; fi
+done
 jobs="${HIL_TEST_JOBS:-$(nproc)}"
 # Multi-process tests use distinct DDS domain ids, so they may run in parallel.
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
