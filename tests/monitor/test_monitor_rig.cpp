@@ -1,0 +1,226 @@
+// hil monitor against the real rig (the five services, real-time mode,
+// loopback), each process a child of the test:
+//  - an injected delay in the valve controller shows up as deadline misses
+//    on exactly the topic it writes (hil/valve_command: offered by it,
+//    requested by its readers) and as a higher loop latency than a healthy
+//    run; --fail-on exits 1 there and 0 on the healthy run;
+//  - a SIGKILLed controller shows as liveliness lost within its lease, and
+//    --fail-on liveliness_lost>0 exits 1;
+//  - a monitor given only --domain discovers every process and topic.
+// Every snapshot is checked against the schema. Children are always killed
+// and what a SIGKILLed one leaves in /dev/shm is removed (and checked).
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "hil/monitor/schema_check.h"
+#include "rig_fixture.h"
+
+namespace hil::monitor::test {
+namespace {
+
+const std::vector<std::string> kDataTopics = {"sensor_frame", "plant_truth", "road_sample",
+                                              "plant_state",  "force_demand", "valve_command"};
+
+void expect_valid(const Json& snap, const std::string& what) {
+  static const nlohmann::ordered_json schema = read_json_file(kSchemaFile);
+  const auto errs = validate_schema(schema, nlohmann::ordered_json(snap));
+  EXPECT_TRUE(errs.empty()) << what << ": " << (errs.empty() ? "" : errs.front());
+}
+
+struct MonitoredRun {
+  int code = -1;
+  Json summary;
+  std::vector<Json> snapshots;
+  std::string err;
+};
+
+/// The rig on `domain` with `extra` per-process arguments, and one monitor of
+/// `duration_s` with `fail_on` conditions; returns its summary.
+MonitoredRun monitored_run(std::uint32_t domain, const std::string& name,
+                           std::map<std::string, std::vector<std::string>> extra, double duration_s,
+                           const std::vector<std::string>& fail_on) {
+  const fs::path dir = test_dir(name);
+  MonitoredRun r;
+  {
+    Rig rig(domain, dir, std::move(extra));
+    std::vector<std::string> args{"--duration", std::to_string(duration_s), "--period", "0.5", "--json",
+                                  "--summary-out", (dir / "summary.json").string()};
+    for (const auto& f : fail_on) {
+      args.push_back("--fail-on");
+      args.push_back(f);
+    }
+    Child mon(monitor_args(domain, args), dir / "monitor.out", dir / "monitor.err");
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(duration_s * 500)));
+    rig.note_shm();
+    r.code = mon.wait(std::chrono::milliseconds(static_cast<int>(duration_s * 1000) + 20000));
+    r.err = mon.err();
+    r.snapshots = json_lines(mon.out());
+    if (fs::exists(dir / "summary.json")) r.summary = Json::parse(read_file(dir / "summary.json"));
+    rig.note_shm();
+    for (const auto& p : Rig::kProcesses) {
+      EXPECT_FALSE(rig.child(p).poll()) << p << " exited early (code " << rig.child(p).code() << ")\n" << rig.logs();
+    }
+    rig.stop();
+    EXPECT_TRUE(rig.leftovers().empty()) << "left in /dev/shm";
+  }
+  fs::remove_all(dir);
+  return r;
+}
+
+TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
+  const std::vector<std::string> fail_on{"deadline_miss>0", "liveliness_lost>0", "loop_p99_ms>40",
+                                         "loop_samples<500"};
+  const MonitoredRun healthy = monitored_run(171, "healthy", {}, 8.0, fail_on);
+  const MonitoredRun delayed =
+      monitored_run(172, "delayed", {{"valve_controller", {"--inject-delay-ms", "80"}}}, 8.0, fail_on);
+
+  ASSERT_FALSE(healthy.summary.is_null()) << healthy.err;
+  ASSERT_FALSE(delayed.summary.is_null()) << delayed.err;
+  expect_valid(healthy.summary, "healthy summary");
+  expect_valid(delayed.summary, "delayed summary");
+  for (const auto& s : healthy.snapshots) expect_valid(s, "healthy snapshot " + s["seq"].dump());
+  EXPECT_GE(healthy.snapshots.size(), 10U);
+
+  const Json& hm = healthy.summary["metrics"];
+  const Json& dm = delayed.summary["metrics"];
+  std::cout << "[measured] healthy: loop p50 " << healthy.summary["loop"]["total"]["p50_us"] << " us, p99 "
+            << hm["loop_p99_ms"] << " ms, " << hm["loop_samples"] << " frames, deadline misses "
+            << hm["deadline_miss"] << "\n[measured] delayed (valve controller +80 ms): loop p50 "
+            << delayed.summary["loop"]["total"]["p50_us"] << " us, p99 " << dm["loop_p99_ms"]
+            << " ms, deadline misses " << dm["deadline_miss"] << " (valve_command "
+            << dm["deadline_miss.valve_command"] << ")\n";
+
+  // Healthy: every process seen alive, no miss, --fail-on passes.
+  EXPECT_EQ(healthy.code, 0) << healthy.err;
+  EXPECT_EQ(hm["processes_alive"].get<int>(), 5) << healthy.summary["processes"].dump(1);
+  EXPECT_EQ(hm["deadline_miss"].get<int>(), 0);
+  for (const auto& k : kDataTopics) {
+    const Json* t = topic(healthy.summary, k);
+    ASSERT_NE(t, nullptr) << k;
+    EXPECT_EQ((*t)["writers"].size(), 1U) << k;
+    EXPECT_GT((*t)["samples_total"].get<int>(), 500) << k;
+    EXPECT_NEAR((*t)["configured_rate_hz"].get<double>(), 1000.0, 1e-9) << k;
+  }
+
+  // Delayed: the misses are on hil/valve_command, offered by the valve
+  // controller (and requested by the plant, its reader). The other data
+  // topics keep their deadline: at most the odd miss of a 2-core machine
+  // shared with builds (a scheduling stall > 50 ms), i.e. a few percent of
+  // the delayed topic's count.
+  EXPECT_EQ(delayed.code, 1) << delayed.err;
+  EXPECT_NE(delayed.err.find("FAIL deadline_miss>0"), std::string::npos) << delayed.err;
+  const Json* vc = topic(delayed.summary, "valve_command");
+  ASSERT_NE(vc, nullptr);
+  const int vc_offered = (*vc)["deadline_missed"]["offered"].get<int>();
+  EXPECT_GE(vc_offered, 20) << "8 s at one command per 80 ms, deadline 50 ms";
+  EXPECT_GT((*vc)["deadline_missed"]["requested"].get<int>(), 0) << "the plant (its reader) misses it too";
+  int others = 0;
+  for (const auto& k : kDataTopics) {
+    if (k == "valve_command") continue;
+    const Json* t = topic(delayed.summary, k);
+    ASSERT_NE(t, nullptr);
+    others += (*t)["deadline_missed"]["offered"].get<int>() + (*t)["deadline_missed"]["requested"].get<int>();
+  }
+  EXPECT_LE(others * 20, vc_offered) << "misses on the other data topics: " << others;
+  int valve_offered = 0;
+  int others_offered = 0;
+  for (const auto& p : delayed.summary["processes"]) {
+    if (!p["deadline_missed"].is_object()) continue;
+    (p["name"] == "valve_controller" ? valve_offered : others_offered) += p["deadline_missed"]["offered"].get<int>();
+  }
+  EXPECT_EQ(valve_offered, vc_offered) << "every offered miss of valve_command is the valve controller's";
+  EXPECT_LE(others_offered * 20, valve_offered);
+  // ... and in the loop: each command is written 80 ms after its frame.
+  const double h50 = healthy.summary["loop"]["total"]["p50_us"].get<double>();
+  const double d50 = delayed.summary["loop"]["total"]["p50_us"].get<double>();
+  EXPECT_GT(d50, h50);
+  EXPECT_GE(d50, 80e3 * 0.98);
+  EXPECT_LT(h50, 40e3);
+}
+
+TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
+  constexpr std::uint32_t kDomain = 173;
+  const fs::path dir = test_dir("sigkill");
+  {
+    Rig rig(kDomain, dir);
+    Child mon(monitor_args(kDomain, {"--duration", "14", "--period", "0.25", "--json", "--fail-on",
+                                     "liveliness_lost>0"}),
+              dir / "monitor.out", dir / "monitor.err");
+    // Wait until the monitor sees the five processes alive and the loop running.
+    const auto until = std::chrono::steady_clock::now() + 25s;
+    bool ready = false;
+    while (!ready && std::chrono::steady_clock::now() < until && !mon.poll()) {
+      const auto snaps = json_lines(mon.out());
+      if (!snaps.empty()) {
+        const Json& s = snaps.back();
+        ready = s["metrics"]["processes_alive"] == 5 && s["metrics"]["loop_samples"].get<int>() > 100;
+      }
+      if (!ready) std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_TRUE(ready) << mon.err() << rig.logs();
+
+    // A second monitor with only the domain (no rig file): discovery alone.
+    Child by_domain({bin("hil-monitor"), "--domain", std::to_string(kDomain), "--interface", "127.0.0.1", "--peer",
+                     "127.0.0.1", "--lease", "1", "--once", "--json", "--warmup", "1.5"},
+                    dir / "by_domain.out", dir / "by_domain.err");
+    ASSERT_EQ(by_domain.wait(20s), 0) << by_domain.err();
+    const auto bd = json_lines(by_domain.out());
+    ASSERT_EQ(bd.size(), 1U) << by_domain.out();
+    expect_valid(bd[0], "--domain snapshot");
+    for (const auto& p : Rig::kProcesses) {
+      const Json* pj = process(bd[0], p);
+      ASSERT_NE(pj, nullptr) << p;
+      EXPECT_EQ((*pj)["liveliness"], "alive") << p;
+      EXPECT_TRUE((*pj)["host"].is_string()) << p;
+    }
+    for (const auto& k : kDataTopics) {
+      const Json* t = topic(bd[0], k);
+      ASSERT_NE(t, nullptr);
+      ASSERT_EQ((*t)["writers"].size(), 1U) << k;
+      EXPECT_GT((*t)["rate_hz"].get<double>(), 200.0) << k;
+    }
+    EXPECT_EQ((*topic(bd[0], "force_demand"))["writers"][0]["process"], "force_controller");
+    EXPECT_EQ((*topic(bd[0], "valve_command"))["writers"][0]["process"], "valve_controller");
+
+    rig.note_shm();
+    const std::int64_t kill_ns = wall_ns();
+    rig.child("force_controller").signal(SIGKILL);
+    rig.child("force_controller").wait(5s);
+
+    const int code = mon.wait(40s);
+    const auto snaps = json_lines(mon.out());
+    ASSERT_FALSE(snaps.empty());
+    const Json& last = snaps.back();
+    expect_valid(last, "final snapshot");
+    EXPECT_EQ(code, 1) << mon.err();
+    EXPECT_NE(mon.err().find("FAIL liveliness_lost>0"), std::string::npos) << mon.err();
+
+    // The writer of hil/force_demand was reported lost within its lease (1 s).
+    const Json* fd = topic(last, "force_demand");
+    ASSERT_NE(fd, nullptr);
+    EXPECT_GE((*fd)["liveliness_lost"].get<int>(), 1);
+    ASSERT_EQ((*fd)["writers"].size(), 1U) << fd->dump(1);
+    const Json& w = (*fd)["writers"][0];
+    EXPECT_EQ(w["process"], "force_controller");
+    EXPECT_EQ(w["liveliness"], "lost");
+    ASSERT_TRUE(w["liveliness_lost_at_ns"].is_number());
+    const double after_s = static_cast<double>(w["liveliness_lost_at_ns"].get<std::int64_t>() - kill_ns) * 1e-9;
+    const double lease_s = last["rig"]["lease_s"].get<double>();
+    std::cout << "[measured] liveliness lost reported " << after_s << " s after SIGKILL (lease " << lease_s << " s)\n";
+    EXPECT_GT(after_s, 0.0);
+    EXPECT_LE(after_s, lease_s + 0.25);
+    const Json* fc = process(last, "force_controller");
+    ASSERT_NE(fc, nullptr);
+    EXPECT_EQ((*fc)["liveliness"], "lost");
+    EXPECT_EQ((*process(last, "plant"))["liveliness"], "alive");
+    EXPECT_EQ((*topic(last, "sensor_frame"))["liveliness_lost"].get<int>(), 0);
+
+    rig.stop();
+    EXPECT_TRUE(rig.leftovers().empty()) << "a SIGKILLed process's files must be swept";
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hil::monitor::test
