@@ -51,11 +51,27 @@ include(HilTest)
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS
   common/core common/road common/model common/ingest common/metrics common/control common/fuzzy
-  common/config common/sim common/app idl common/transport common/rig common/monitor
+  common/config common/sim common/app idl common/transport common/rig common/monitor common/recording
   services tools tests bench)
 # Directories to leave out of this build tree (development only: e.g. while a
 # sibling library is mid-edit), as a ;-list: -DHIL_EXCLUDE="common/metrics".
 set(HIL_EXCLUDE "" CACHE STRING "source directories to skip")
+
+# The distributed rig (services, hil launch, recording, monitoring) runs end to
+# end but its lockstep loop still loses frames under heavy load and its
+# integration tests are not yet verified from a clean clone: it stays out of the
+# default build until they are (see the issue notes). -DHIL_WITH_RIG=ON builds it.
+option(HIL_WITH_RIG "build the distributed DDS rig, hil launch, recording and monitoring" OFF)
+set(HIL_RIG_DIRS
+  common/rig common/monitor common/recording
+  services/plant services/ingest services/force_controller services/valve_controller services/tuner
+  services/bridge services/daq
+  tools/launch tools/record tools/replay tools/bag tools/monitor tools/bench tools/web tools/js
+  tests/integration tests/launch tests/recording tests/monitor
+  bench/dds bench/monitor bench/recording)
+if(NOT HIL_WITH_RIG)
+  list(APPEND HIL_EXCLUDE ${HIL_RIG_DIRS})
+endif()
 foreach(dir IN LISTS HIL_SUBDIRS)
   if(dir IN_LIST HIL_EXCLUDE)
     continue()
