@@ -1,3 +1,3 @@
 hil_add_gtest(NAME test_road
-  SOURCES test_profiles.cpp test_params.cpp test_table.cpp test_iso8608.cpp alloc_counter.cpp
-  LIBS hil_road)
+  SOURCES test_profiles.cpp test_params.cpp test_table.cpp test_iso8608.cpp
+  LIBS hil_road hil_test_support)
