@@ -7,8 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 if ! command -v npm >/dev/null 2>&1; then
-  echo "tools/web/install.sh: npm not found (apt-get install npm); the page will show tables without charts" >&2
-  exit 1
+  echo "tools/web/install.sh: npm not found (apt-get install npm); the page will show tables without charts, and its tests skip" >&2
+  exit 0
 fi
 export PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1
 # Versions are pinned in package.json and package-lock.json (committed).

@@ -22,6 +22,19 @@
 #include <thread>
 #include <vector>
 
+#include <hil_idl/ForceDemandTypeObject.h>
+#include <hil_idl/FrameStampTypeObject.h>
+#include <hil_idl/GainsTypeObject.h>
+#include <hil_idl/HealthTypeObject.h>
+#include <hil_idl/PlantStateTypeObject.h>
+#include <hil_idl/ProcessStateTypeObject.h>
+#include <hil_idl/PlantTruthTypeObject.h>
+#include <hil_idl/RigCommandTypeObject.h>
+#include <hil_idl/RigStatusTypeObject.h>
+#include <hil_idl/RoadSampleTypeObject.h>
+#include <hil_idl/SensorFrameTypeObject.h>
+#include <hil_idl/ValveCommandTypeObject.h>
+
 #include "hil/monitor/histogram.h"
 #include "hil/monitor/thresholds.h"
 #include "hil/rig/stats.h"
@@ -263,6 +276,27 @@ struct Monitor::Impl : public dds::DomainParticipantListener {
   std::thread sampler;
 };
 
+void prepare_type_discovery() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // Each registers its dependencies first (FrameStamp, ProcessState, the
+    // bounded-string typedefs, TopicCount ...), in the order the generated
+    // code needs them.
+    registerFrameStampTypes();
+    registerProcessStateTypes();
+    registerSensorFrameTypes();
+    registerPlantStateTypes();
+    registerPlantTruthTypes();
+    registerRoadSampleTypes();
+    registerForceDemandTypes();
+    registerValveCommandTypes();
+    registerGainsTypes();
+    registerRigCommandTypes();
+    registerRigStatusTypes();
+    registerHealthTypes();
+  });
+}
+
 transport::ParticipantConfig monitor_participant(const MonitorOptions& o) {
   transport::ParticipantConfig c = o.rig ? o.rig->participant(o.name) : o.participant;
   c.name = o.name;
@@ -288,6 +322,7 @@ Monitor::Impl::Impl(const MonitorOptions& o) : opt(o) {
   //    type is registered after enable().
   // hil::transport creates enabled participants; the factory's autoenable
   // flag is process-wide, so it is restored at once.
+  prepare_type_discovery();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantFactoryQos saved;
   factory->get_qos(saved);
@@ -303,10 +338,12 @@ Monitor::Impl::Impl(const MonitorOptions& o) : opt(o) {
   factory->set_qos(saved);
 
   add_reader<rig::Topic::sensor_frame>();
-  add_reader<rig::Topic::plant_truth>();
-  add_reader<rig::Topic::road_sample>();
-  add_reader<rig::Topic::plant_state>();
-  add_reader<rig::Topic::force_demand>();
+  if (o.all_topics) {
+    add_reader<rig::Topic::plant_truth>();
+    add_reader<rig::Topic::road_sample>();
+    add_reader<rig::Topic::plant_state>();
+    add_reader<rig::Topic::force_demand>();
+  }
   add_reader<rig::Topic::valve_command>();
   add_reader<rig::Topic::gains>();
   add_reader<rig::Topic::rig_command>();
@@ -347,7 +384,7 @@ transport::QosConfig Monitor::Impl::reader_qos(rig::Topic t) const {
   q.durability = transport::Durability::volatile_;
   q.deadline_s.reset();  // the rig's own Health counts misses; the monitor adds no timers
   q.liveliness = transport::Liveliness::automatic;
-  q.data_sharing = transport::DataSharing::off;
+  q.data_sharing = opt.data_sharing ? transport::DataSharing::automatic : transport::DataSharing::off;
   if (t == rig::Topic::gains || t == rig::Topic::rig_status) {
     // The sets in force / every process's last state, also for a monitor that attaches late.
     q.reliability = transport::Reliability::reliable;

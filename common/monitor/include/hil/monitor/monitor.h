@@ -31,8 +31,8 @@
 ///    i_sv (valve_command), lambda1..5 (gains).
 ///
 /// Cost on the rig: one more reader per topic, best effort by default (no
-/// acknowledgements for the writers to handle), no data sharing (a slow
-/// monitor never holds a writer's pool); bench/monitor measures it.
+/// acknowledgements for the writers to handle), reading through data sharing
+/// on one host (a writer only notifies it); bench/monitor measures it.
 ///
 /// Threading: DDS threads call the readers' callbacks and the discovery
 /// listener (short critical sections under one mutex); a sampler thread
@@ -69,6 +69,16 @@ struct MonitorOptions {
   std::string name = "monitor";  ///< participant name (other monitors show it as a process)
   double lease_s = 2.0;          ///< without a rig: requested liveliness lease [s] (>= every writer's)
   bool reliable = false;         ///< readers RELIABLE instead of BEST_EFFORT (costs the writers more)
+  /// Same-host data sharing for the monitor's readers: true (default) reads
+  /// from the writers' shared pools like the rig's own readers (a writer then
+  /// only notifies the monitor; no extra copy through the transport), false
+  /// makes every writer send each sample through the transport once more.
+  bool data_sharing = true;
+  /// false: read only what the loop and the process table need
+  /// (sensor_frame, valve_command, gains, rig_command, rig_status, health);
+  /// the other data topics then show discovery and Health figures but no
+  /// measured rate or latency, and the page has no z_s / f_a / f_d. Cheaper.
+  bool all_topics = true;
   std::size_t history_points = 300;   ///< snapshots kept for the latency-over-time chart
   double signal_window_s = 10.0;      ///< key signals kept for the page [s of rig time]
   std::size_t signal_points = 1000;   ///< per signal (decimated to fit the window)
@@ -104,6 +114,17 @@ class Monitor {
   MonitorOptions options_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Registers, once per process, the TypeObject of every rig type in Fast
+/// DDS's process-wide TypeObjectFactory (the generated registerXTypes()).
+/// The rig's types are generated with -typeobject, so every discovered
+/// writer carries its TypeObject, and Fast DDS 2.9.1 builds a DynamicType
+/// from it on the receive thread; for a type whose parts this process has not
+/// registered (Health's sequence<TopicCount>: TopicCount, TopicName) that
+/// dereferences a missing identifier and segfaults. Any process that
+/// discovers the rig's writers without creating an endpoint of each type
+/// (an observer, a probe) must call it before creating its participant.
+void prepare_type_discovery();
 
 /// The participant config the monitor uses for `options` (the rig's, or
 /// options.participant, named options.name).

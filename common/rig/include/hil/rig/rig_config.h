@@ -1,0 +1,161 @@
+#pragma once
+/// @file rig_config.h
+/// A rig file: which scenario the rig runs, in which timing mode, on which
+/// DDS domain and transport, with which per-topic QoS, safe state, real-time
+/// settings and processes. Loaded strictly like a scenario (hil_config's
+/// YamlReader): an unknown key, a wrong type or an out-of-range value is an
+/// error naming the key and the file, and nothing runs.
+///
+///     name: default                       # default: the file's stem
+///     description: "..."
+///     scenario: ../scenarios/paper_road1.yaml   # relative to the rig file; or an inline scenario map
+///     mode: lockstep                      # lockstep | realtime
+///     domain_id: 0                        # 0..232
+///     transport:                          # hil::transport::ParticipantConfig without domain_id / name
+///       transport: default                # default | udp | shm
+///       profiles_file: ../../deploy/profiles/shm.xml   # relative to the rig file
+///       profile: hil_shm
+///       interfaces: [127.0.0.1]
+///       initial_peers: [127.0.0.1]
+///       discovery_servers: [10.0.0.1:11811]
+///       properties: {dds.sec.auth.plugin: builtin.PKI-DH, ...}   # DDS Security etc.
+///     timing:
+///       observers: 0           # passive readers (hil launch --out, recorder) every writer waits for
+///       match_timeout_s: 30    # start: how long a process waits for its peers
+///       command_timeout_s: 1.0 # lockstep: the plant's wait for command k (a timeout is a miss)
+///       gains_timeout_s: 0.5   # lockstep, type1/type2: a controller's wait for the gains of k-1
+///       lease_s: 2.0           # liveliness lease of every topic
+///       depth: 8               # KEEP_LAST depth of the data topics
+///       status_period_s: 0.5   # RigStatus + Health period
+///       wait_for: [ingest, force_controller, valve_controller, tuner]  # the plant starts when these are ready
+///     qos:                     # per topic, on top of the defaults of topics.h (only the keys given change)
+///       plant_state: {depth: 4, deadline_s: 0.003}
+///     safe_state:
+///       max_missed_commands: 10   # consecutive misses before the safe state (>= 1)
+///       safe_i_sv_m: 0.0          # valve command held first [m spool], |.| <= actuator.spool_stroke
+///       hold_s: 0.5               # how long, then the actuator is disabled (passive, f_a -> 0)
+///       resume_after: 3           # consecutive fresh commands that end the safe state (>= 1)
+///     realtime:
+///       sched_fifo_priority: 0    # 1..99: SCHED_FIFO for the cyclic thread; 0: normal scheduling
+///       cpu: -1                   # pin the cyclic thread to this CPU; -1: no pinning
+///       mlockall: false           # lock all memory (no page faults in the cycle)
+///       deadline_periods: 5       # real-time mode: QoS deadline of the data topics in periods
+///     processes:                  # for hil launch
+///       plant: {executable: hil-plant, args: [], restart: never, max_restarts: 0, cpu: -1}
+///     record: {...}               # passed through to a recorder, not checked here
+///
+/// `--set key=value` overrides apply to the rig file; `--set scenario.key=value`
+/// is forwarded onto the scenario (e.g. scenario.duration=1,
+/// scenario.controller.mode=passive) whether it is a file or inline.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "hil/config/scenario.h"
+#include "hil/core/problems.h"
+#include "hil/rig/topics.h"
+#include "hil/transport/participant.h"
+#include "hil/transport/qos.h"
+
+namespace hil::rig {
+
+struct TimingConfig {
+  std::int32_t observers = 0;
+  double match_timeout_s = 30.0;
+  double command_timeout_s = 1.0;
+  double gains_timeout_s = 0.5;
+  double lease_s = 2.0;
+  std::int32_t depth = 8;
+  double status_period_s = 0.5;
+  std::vector<std::string> wait_for{"ingest", "force_controller", "valve_controller", "tuner"};
+
+  Problems validate(const std::string& prefix = "timing") const;
+};
+
+/// The plant's reaction to missing commands (see safe_state.h).
+struct SafeStateConfig {
+  int max_missed_commands = 10;
+  double safe_i_sv_m = 0.0;
+  double hold_s = 0.5;
+  int resume_after = 3;
+
+  /// @param spool_stroke_m  |safe_i_sv_m| must not exceed it
+  Problems validate(double spool_stroke_m, const std::string& prefix = "safe_state") const;
+};
+
+struct RealtimeConfig {
+  int sched_fifo_priority = 0;
+  int cpu = -1;
+  bool mlockall = false;
+  double deadline_periods = 5.0;
+
+  Problems validate(const std::string& prefix = "realtime") const;
+};
+
+enum class RestartPolicy : std::uint8_t { never, on_failure };
+std::string_view to_string(RestartPolicy p) noexcept;
+
+/// One process of the rig, for hil launch.
+struct ProcessConfig {
+  std::string name;        ///< the key under `processes:`
+  std::string executable;  ///< as written: a name in the build's bin dir, or a path
+  std::vector<std::string> args;
+  RestartPolicy restart = RestartPolicy::never;
+  int max_restarts = 0;    ///< >= 0; with on_failure
+  int cpu = -1;            ///< overrides realtime.cpu for this process; -1: realtime.cpu
+};
+
+struct RigConfig {
+  std::string name;
+  std::string description;
+  std::string source;     ///< the rig file (for messages)
+  std::string base_dir;   ///< its directory (relative paths resolve against it)
+  std::string scenario_path;  ///< resolved scenario file; empty if inline
+  config::Scenario scenario;  ///< with the scenario.* overrides applied
+  TimingMode mode = TimingMode::lockstep;
+  std::uint32_t domain_id = 0;
+  transport::ParticipantConfig transport;  ///< domain_id / name are set per process by participant()
+  TimingConfig timing;
+  SafeStateConfig safe_state;
+  RealtimeConfig realtime;
+  std::vector<ProcessConfig> processes;
+  YAML::Node record;      ///< the `record:` block as written (null if absent)
+  /// QoS of every topic: the defaults with the rig's `qos:` overrides.
+  std::array<transport::QosConfig, kTopicCount> qos{};
+
+  const transport::QosConfig& qos_of(Topic t) const { return qos[static_cast<std::size_t>(t)]; }
+  /// The participant of process `process_name` (domain id and name filled in).
+  transport::ParticipantConfig participant(const std::string& process_name) const;
+  /// The process named `name`, or nullptr.
+  const ProcessConfig* process(const std::string& name) const;
+  /// Control period [s].
+  double period_s() const { return scenario.sim.period_s(); }
+  /// The scenario's steps (the plant runs exactly this many).
+  std::size_t step_count() const { return scenario.sim.step_count(); }
+  bool tuned() const { return scenario.controller.uses_tuner(); }
+  QosDefaults qos_defaults() const;
+};
+
+/// Splits `--set` assignments into rig overrides and scenario overrides
+/// ("scenario.x=v" -> "x=v"; "scenario=path" stays a rig override).
+void split_overrides(const std::vector<std::string>& overrides, std::vector<std::string>& rig_overrides,
+                     std::vector<std::string>& scenario_overrides);
+
+/// Loads a rig file with `--set` overrides (rig keys and scenario.* keys).
+/// @throws ConfigError listing every problem, each with its key and file
+RigConfig load_rig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Parses an already-loaded rig tree (rig overrides already applied);
+/// `where` names it in messages, `base_dir` resolves relative paths.
+/// @throws ConfigError
+RigConfig parse_rig(const YAML::Node& root, const std::string& where, const std::string& base_dir,
+                    const std::vector<std::string>& scenario_overrides = {});
+
+/// The effective QoS of a topic as YAML text (for logs, --print-config).
+std::string qos_to_yaml(const transport::QosConfig& q);
+
+}  // namespace hil::rig

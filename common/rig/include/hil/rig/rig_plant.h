@@ -1,0 +1,71 @@
+#pragma once
+/// @file rig_plant.h
+/// The plant process's physics, without DDS: the scenario's road, the
+/// QuarterCarPlant and SensorModel (the very objects `hil sim` composes), and
+/// the safe state. The plant service maps topics to these calls.
+///
+/// Step k (t_k = k / rate, from the index, never accumulated):
+///   sample(k, stamp_ns)        truth_k = plant.truth(), road_k, frame_k = sensors(truth_k)
+///   advance(fresh, i_sv)       the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
+///
+/// The safe state's "actuator disabled" is a passive twin of the plant (the
+/// same parameters with actuator_active = false) that takes over the state
+/// with f_a = 0, and hands it back (f_a = 0) when the safe state ends:
+/// QuarterCarPlant has no run-time switch, and its constructor's
+/// actuator_active is exactly the passive suspension of `controller.mode:
+/// passive`.
+///
+/// Real-time safe after construction: sample() and advance() do not
+/// allocate, log or throw.
+
+#include <cstdint>
+#include <memory>
+
+#include "hil/config/scenario.h"
+#include "hil/core/signals.h"
+#include "hil/model/quarter_car_plant.h"
+#include "hil/model/sensor_model.h"
+#include "hil/rig/safe_state.h"
+#include "hil/road/road.h"
+
+namespace hil::rig {
+
+class RigPlant {
+ public:
+  /// @throws ConfigError / std::invalid_argument on an invalid scenario
+  RigPlant(const config::Scenario& scenario, const SafeStateConfig& safe);
+  RigPlant(const RigPlant&) = delete;
+  RigPlant& operator=(const RigPlant&) = delete;
+
+  /// Step k's outputs (before its command). `stamp_ns`: the frame stamp
+  /// (lockstep: llround(t_k * 1e9); real-time: the wall clock).
+  void sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
+              SensorFrame& frame) noexcept;
+
+  /// Ends step k: `fresh` = the command for frame k arrived (value i_sv_m).
+  /// @return the command actually applied (after hold / safe state)
+  double advance(bool fresh, double i_sv_m) noexcept;
+
+  std::uint64_t step() const noexcept { return k_; }
+  double period_s() const noexcept { return dt_; }
+  std::size_t step_count() const noexcept { return n_; }
+  const SafeStateMachine& safe() const noexcept { return safe_; }
+  SafeMode mode() const noexcept { return safe_.mode(); }
+  const model::QuarterCarPlant& active_plant() const noexcept { return active_; }
+
+ private:
+  model::QuarterCarPlant& current() noexcept { return on_passive_ ? passive_ : active_; }
+  static model::PlantParams passive_params(const model::PlantParams& p);
+
+  std::unique_ptr<road::Road> road_;
+  model::QuarterCarPlant active_;
+  model::QuarterCarPlant passive_;
+  model::SensorModel sensors_;
+  SafeStateMachine safe_;
+  double dt_;
+  std::size_t n_;
+  std::uint64_t k_ = 0;
+  bool on_passive_ = false;
+};
+
+}  // namespace hil::rig

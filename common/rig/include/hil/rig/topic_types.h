@@ -1,0 +1,54 @@
+#pragma once
+/// @file topic_types.h
+/// The IDL type of each rig topic, at compile time: a service asks for
+/// `writer<Topic::plant_state>()` and gets a Writer<hil_idl::PlantState>,
+/// so a topic can never be published with the wrong type.
+
+#include "hil/rig/topics.h"
+#include "hil/transport/types.h"
+
+namespace hil::rig {
+
+template <Topic t>
+struct TopicTypeOf;
+
+#define HIL_RIG_TOPIC_TYPE(topic, Type)   \
+  template <>                             \
+  struct TopicTypeOf<Topic::topic> {      \
+    using type = hil_idl::Type;           \
+  };
+HIL_RIG_TOPIC_TYPE(sensor_frame, SensorFrame)
+HIL_RIG_TOPIC_TYPE(plant_truth, PlantTruth)
+HIL_RIG_TOPIC_TYPE(road_sample, RoadSample)
+HIL_RIG_TOPIC_TYPE(plant_state, PlantState)
+HIL_RIG_TOPIC_TYPE(force_demand, ForceDemand)
+HIL_RIG_TOPIC_TYPE(valve_command, ValveCommand)
+HIL_RIG_TOPIC_TYPE(gains, Gains)
+HIL_RIG_TOPIC_TYPE(rig_command, RigCommand)
+HIL_RIG_TOPIC_TYPE(rig_status, RigStatus)
+HIL_RIG_TOPIC_TYPE(health, Health)
+#undef HIL_RIG_TOPIC_TYPE
+
+template <Topic t>
+using IdlType = typename TopicTypeOf<t>::type;
+
+/// Registers the XTypes TypeObject of every rig type with Fast DDS's
+/// TypeObjectFactory (once per process; fastddsgen -typeobject code does it
+/// in each type's constructor). Call before creating a participant.
+///
+/// Why: Fast DDS 2.9.1 builds a DynamicType from the TypeObject of every
+/// remote writer it discovers (PDP::check_and_notify_type_discovery). For a
+/// type with a sequence of structs (Health: sequence<TopicCount>) whose
+/// element type this process never registered, it dereferences a null
+/// TypeIdentifier and segfaults: a process that reads some rig topics but not
+/// hil/health crashes as soon as a Health writer appears.
+void register_type_objects();
+
+// The transport's default topic names must be the rig's (one source of truth
+// for the names is topics.h; this keeps the two from drifting apart).
+static_assert(transport::TopicTraits<hil_idl::PlantState>::default_topic == topic_name(Topic::plant_state));
+static_assert(transport::TopicTraits<hil_idl::SensorFrame>::default_topic == topic_name(Topic::sensor_frame));
+static_assert(transport::TopicTraits<hil_idl::ValveCommand>::default_topic == topic_name(Topic::valve_command));
+static_assert(transport::TopicTraits<hil_idl::Health>::default_topic == topic_name(Topic::health));
+
+}  // namespace hil::rig

@@ -1,0 +1,58 @@
+#include "hil/rig/rig_plant.h"
+
+#include <cmath>
+
+namespace hil::rig {
+
+model::PlantParams RigPlant::passive_params(const model::PlantParams& p) {
+  model::PlantParams q = p;
+  q.actuator_active = false;
+  return q;
+}
+
+RigPlant::RigPlant(const config::Scenario& sc, const SafeStateConfig& safe)
+    : road_(road::make_road(sc.road)),
+      active_(sc.plant, *road_),
+      passive_(passive_params(sc.plant), *road_),
+      sensors_(sc.sensors),
+      safe_(safe),
+      dt_(sc.sim.period_s()),
+      n_(sc.sim.step_count()) {
+  active_.reset(0.0);
+  passive_.reset(0.0);
+}
+
+void RigPlant::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
+                      SensorFrame& frame) noexcept {
+  k_ = k;
+  const double t = static_cast<double>(k) * dt_;
+  const FrameStamp stamp{k, stamp_ns};
+  truth = current().truth();
+  truth.stamp = stamp;
+  frame = sensors_.sample(truth, stamp);
+  const road::RoadPoint rp = road_->sample(t);
+  road.stamp = stamp;
+  road.t_s = t;
+  road.z_r_m = rp.z_r_m;
+  road.dz_r_mps = rp.dz_r_mps;
+}
+
+double RigPlant::advance(bool fresh, double i_sv_m) noexcept {
+  const double t = static_cast<double>(k_) * dt_;
+  const SafeDecision d = safe_.step(fresh, i_sv_m, t);
+  if (d.passive != on_passive_) {
+    // Hand the state over with the actuator force at zero (disabled, or
+    // re-enabled from rest).
+    model::QuarterCarPlant& from = current();
+    model::PlantVector x = from.state();
+    x[model::kFa] = 0.0;
+    const double t_s = from.t_s();
+    on_passive_ = d.passive;
+    current().set_state(x, t_s);
+  }
+  // To the absolute time of step k+1 from the index (as hil sim): never accumulated.
+  current().advance_to(d.i_sv_m, static_cast<double>(k_ + 1) * dt_);
+  return d.i_sv_m;
+}
+
+}  // namespace hil::rig

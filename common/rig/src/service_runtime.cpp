@@ -1,0 +1,382 @@
+#include "hil/rig/service_runtime.h"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <set>
+#include <thread>
+
+#include "hil/app/app.h"
+#include "hil/rig/realtime.h"
+
+namespace hil::rig {
+
+namespace {
+
+void copy_detail(char (&dst)[256], const char* src) noexcept {
+  std::size_t i = 0;
+  for (; src != nullptr && src[i] != '\0' && i + 1 < sizeof(dst); ++i) dst[i] = src[i];
+  dst[i] = '\0';
+}
+
+const char* state_name(hil_idl::ProcessState s) noexcept {
+  return transport::to_string(s).data();  // the transport's names are string literals
+}
+
+void wait_acked(eprosima::fastdds::dds::DataWriter* w, double seconds) {
+  if (w == nullptr) return;
+  (void)w->wait_for_acknowledgments(transport::to_duration(seconds));
+}
+
+}  // namespace
+
+ServiceRuntime::ServiceRuntime(Role role, std::string summary)
+    : role_(role), summary_(std::move(summary)), cli_(summary_) {
+  name_ = std::string(role_name(role));
+  cli_.add_option("--rig", rig_path_, "rig file (YAML), e.g. configs/rigs/default.yaml")->required();
+  cli_.add_option("--set", sets_,
+                  "override a rig key (--set mode=realtime) or a scenario key (--set scenario.duration=2); "
+                  "repeatable");
+  cli_.add_option("--name", name_, "process name (participant, RigStatus, Health)")->capture_default_str();
+  cli_.add_option("--log-level", log_level_, hil::app::kLogLevels)->capture_default_str();
+}
+
+ServiceRuntime::~ServiceRuntime() {
+  endpoints_.clear();
+  participant_.reset();
+}
+
+int ServiceRuntime::main(int argc, char** argv, const Body& body) {
+  try {
+    cli_.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli_.exit(e) == 0 ? 0 : 2;
+  }
+  const std::string prog = "hil-" + name_;
+  try {
+    hil::app::setup_logging(name_, log_level_);
+    hil::app::install_stop_handlers();
+    setup(sets_);
+  } catch (const ConfigError& e) {
+    std::cerr << prog << ": error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << prog << ": error: " << e.what() << "\n";
+    return 2;
+  }
+  int rc = 1;
+  try {
+    rc = body(*this);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    stop_reason_ = std::string("error: ") + e.what();
+    rc = 1;
+  }
+  try {
+    final_status();
+  } catch (const std::exception& e) {
+    spdlog::error("final status: {}", e.what());
+  }
+  endpoints_.clear();
+  tracked_.clear();
+  participant_.reset();
+  spdlog::info("stopped ({})", stop_reason().empty() ? "done" : stop_reason());
+  return rc;
+}
+
+void ServiceRuntime::setup(const std::vector<std::string>& sets) {
+  rig_ = load_rig(rig_path_, sets);
+  spdlog::info("rig '{}' ({}), scenario '{}', {} mode, domain {}, {} steps at {} Hz", rig_.name, rig_.source,
+               rig_.scenario.name, to_string(rig_.mode), rig_.domain_id, rig_.step_count(),
+               rig_.scenario.sim.rate_hz);
+  register_type_objects();
+  participant_ = std::make_unique<transport::Participant>(rig_.participant(name_));
+
+  auto status = std::make_unique<Holder<transport::Writer<hil_idl::RigStatus>>>(
+      *participant_, std::string(topic_name(Topic::rig_status)), rig_.qos_of(Topic::rig_status));
+  status_writer_ = &status->endpoint;
+  track_writer(Topic::rig_status, &status_writer_->core(), 0);
+  endpoints_.push_back(std::move(status));
+
+  auto health = std::make_unique<Holder<transport::Writer<hil_idl::Health>>>(
+      *participant_, std::string(topic_name(Topic::health)), rig_.qos_of(Topic::health));
+  health_writer_ = &health->endpoint;
+  track_writer(Topic::health, &health_writer_->core(), 0);
+  endpoints_.push_back(std::move(health));
+
+  auto commands = std::make_unique<Holder<transport::Reader<hil_idl::RigCommand>>>(
+      *participant_, std::string(topic_name(Topic::rig_command)), rig_.qos_of(Topic::rig_command));
+  command_reader_ = &commands->endpoint;
+  track_reader(Topic::rig_command, &command_reader_->core(), 0);
+  endpoints_.push_back(std::move(commands));
+
+  if (role_ == Role::plant) {
+    auto cw = std::make_unique<Holder<transport::Writer<hil_idl::RigCommand>>>(
+        *participant_, std::string(topic_name(Topic::rig_command)), rig_.qos_of(Topic::rig_command));
+    command_writer_ = &cw->endpoint;
+    track_writer(Topic::rig_command, &command_writer_->core(), 0);
+    endpoints_.push_back(std::move(cw));
+    auto sr = std::make_unique<Holder<transport::Reader<hil_idl::RigStatus>>>(
+        *participant_, std::string(topic_name(Topic::rig_status)), rig_.qos_of(Topic::rig_status));
+    peer_status_reader_ = &sr->endpoint;
+    track_reader(Topic::rig_status, &peer_status_reader_->core(), 0);
+    endpoints_.push_back(std::move(sr));
+  }
+
+  status_.process(name_);
+  health_.process(name_);
+  proc_last_ = read_proc_self();
+  set_state(hil_idl::PROCESS_STARTING, "waiting for peers");
+  publish_status();
+}
+
+void ServiceRuntime::track_writer(Topic t, const transport::detail::WriterCore* w, std::int32_t expected) {
+  tracked_.push_back({t, w, nullptr, expected});
+}
+
+void ServiceRuntime::track_reader(Topic t, const transport::detail::ReaderCore* r, std::int32_t expected) {
+  tracked_.push_back({t, nullptr, r, expected});
+}
+
+void ServiceRuntime::watch_commands(transport::Waiter& waiter) const { waiter.add(*command_reader_); }
+
+bool ServiceRuntime::announce_ready() {
+  const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
+  bool all = true;
+  for (const auto& t : tracked_) {
+    if (t.expected <= 0) continue;
+    bool ok = false;
+    while (!ok && running()) {
+      const auto left = deadline - std::chrono::steady_clock::now();
+      const auto slice = std::min<std::chrono::nanoseconds>(std::chrono::milliseconds(100),
+                                                            std::max<std::chrono::nanoseconds>(left, {}));
+      ok = t.writer ? t.writer->wait_for_matched(t.expected, slice) : t.reader->wait_for_matched(t.expected, slice);
+      if (std::chrono::steady_clock::now() >= deadline) break;
+      housekeeping();
+    }
+    if (!ok) {
+      all = false;
+      const std::int32_t have = t.writer ? t.writer->matched_readers() : t.reader->matched_writers();
+      spdlog::warn("{} of {}: {} of {} expected {} matched after {} s; continuing without them",
+                   t.writer ? "writer" : "reader", topic_name(t.topic), have, t.expected,
+                   t.writer ? "readers" : "writers", rig_.timing.match_timeout_s);
+    }
+    if (!running()) return false;
+  }
+  set_state(hil_idl::PROCESS_RUNNING, "ready");
+  publish_status();
+  spdlog::info("ready: every endpoint matched{}", all ? "" : " (some peers missing, see above)");
+  return all;
+}
+
+bool ServiceRuntime::wait_for_peers_ready() {
+  if (peer_status_reader_ == nullptr) return true;
+  std::set<std::string> missing(rig_.timing.wait_for.begin(), rig_.timing.wait_for.end());
+  missing.erase(name_);
+  const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
+  hil_idl::RigStatus s;
+  transport::SampleMeta meta;
+  while (!missing.empty() && running() && std::chrono::steady_clock::now() < deadline) {
+    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
+      const std::string who = s.process().to_string();
+      if (s.state() == hil_idl::PROCESS_RUNNING || s.state() == hil_idl::PROCESS_DEGRADED) {
+        if (missing.erase(who) > 0) spdlog::info("peer '{}' ready", who);
+      }
+    }
+    housekeeping();
+  }
+  if (missing.empty()) return true;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+  if (running()) {
+    spdlog::error("not ready after {} s: {} (timing.wait_for in {})", rig_.timing.match_timeout_s, list, rig_.source);
+  }
+  return false;
+}
+
+void ServiceRuntime::enter_realtime() {
+  int cpu = rig_.realtime.cpu;
+  if (const ProcessConfig* p = rig_.process(name_); p != nullptr && p->cpu >= 0) cpu = p->cpu;
+  const RealtimeReport r = apply_realtime(rig_.realtime, cpu);
+  for (const auto& line : r.applied) spdlog::info("real-time: {}", line);
+  for (const auto& line : r.warnings) spdlog::warn("real-time: {}", line);
+}
+
+std::string ServiceRuntime::stop_reason() const {
+  if (!stop_reason_.empty()) return stop_reason_;
+  if (hil::app::stop_signal() != 0) return "signal " + std::to_string(hil::app::stop_signal());
+  return "";
+}
+
+bool ServiceRuntime::running() const noexcept { return !hil::app::stop_requested() && !stop_command_; }
+
+void ServiceRuntime::set_state(hil_idl::ProcessState state, const char* detail) noexcept {
+  if (state != base_state_ || std::strncmp(detail_, detail != nullptr ? detail : "", sizeof(detail_)) != 0) {
+    base_state_ = state;
+    copy_detail(detail_, detail);
+    detail_changed_ = true;
+  }
+}
+
+hil_idl::ProcessState ServiceRuntime::effective_state() const noexcept {
+  if (base_state_ == hil_idl::PROCESS_RUNNING && degraded_) return hil_idl::PROCESS_DEGRADED;
+  return base_state_;
+}
+
+void ServiceRuntime::take_commands() {
+  hil_idl::RigCommand c;
+  while (command_reader_->take(c)) {
+    const std::string target = c.target().to_string();
+    if (!target.empty() && target != name_) continue;
+    last_command_seq_ = c.command_seq();
+    switch (c.kind()) {
+      case hil_idl::RIG_CMD_STOP:
+      case hil_idl::RIG_CMD_SHUTDOWN:
+        if (!stop_command_) {
+          stop_command_ = true;
+          stop_reason_ = std::string(transport::to_string(c.kind())) +
+                         (c.argument().size() > 0 ? " (" + c.argument().to_string() + ")" : std::string());
+          spdlog::info("rig command: {}", stop_reason_);
+        }
+        break;
+      default:
+        spdlog::warn("rig command {} not supported by this process: ignored", transport::to_string(c.kind()));
+        break;
+    }
+  }
+}
+
+void ServiceRuntime::housekeeping() {
+  take_commands();
+  const std::int64_t now = monotonic_ns();
+  const bool period = now >= next_status_ns_;
+  if (period) {
+    const std::uint64_t mark =
+        stats_.rejected_inputs + stats_.stale_inputs + stats_.skipped_frames + stats_.missed + stats_.held_cycles;
+    degraded_ = mark != degraded_mark_;
+    degraded_mark_ = mark;
+  }
+  const hil_idl::ProcessState eff = effective_state();
+  if (eff != published_state_ || detail_changed_) {
+    if (eff != published_state_) {
+      const auto level = (eff == hil_idl::PROCESS_SAFE_STATE || eff == hil_idl::PROCESS_DEGRADED)
+                             ? spdlog::level::warn
+                             : spdlog::level::info;
+      spdlog::log(level, "state {} -> {}{}{}", state_name(published_state_), state_name(eff),
+                  detail_[0] != '\0' ? ": " : "", detail_);
+    }
+    publish_status();
+  } else if (period) {
+    publish_status();
+  }
+  if (period) {
+    publish_health(now);
+    for (const auto& r : reporters_) r();
+    const std::int64_t p = static_cast<std::int64_t>(rig_.timing.status_period_s * 1e9);
+    next_status_ns_ = (next_status_ns_ == 0 || now - next_status_ns_ > p) ? now + p : next_status_ns_ + p;
+  }
+}
+
+void ServiceRuntime::publish_status() {
+  const hil_idl::ProcessState eff = effective_state();
+  std::uint64_t deadline = 0;
+  std::uint64_t lost = 0;
+  for (const auto& t : tracked_) {
+    if (t.writer) {
+      deadline += t.writer->counters().offered_deadline_missed;
+    } else {
+      const auto c = t.reader->counters();
+      deadline += c.requested_deadline_missed;
+      lost += c.samples_lost;
+    }
+  }
+  status_.stamp().frame_seq(stats_.last.frame_seq);
+  status_.stamp().frame_stamp_ns(stats_.last.frame_stamp_ns);
+  status_.state(eff);
+  status_.cycle_count(stats_.cycles);
+  status_.last_command_seq(last_command_seq_);
+  status_.deadline_missed(deadline);
+  status_.samples_lost(lost);
+  status_.rejected_inputs(stats_.rejected_inputs);
+  status_.held_cycles(stats_.held_cycles + stats_.missed);
+  status_.detail(detail_);
+  status_writer_->write(status_);
+  published_state_ = eff;
+  detail_changed_ = false;
+}
+
+void ServiceRuntime::publish_health(std::int64_t now_ns) {
+  (void)now_ns;
+  std::size_t nw = 0;
+  std::size_t nr = 0;
+  for (const auto& t : tracked_) (t.writer ? nw : nr)++;
+  auto& offered = health_.deadline_missed_offered();
+  auto& requested = health_.deadline_missed_requested();
+  const std::size_t max_topics = hil_idl::HEALTH_MAX_TOPICS;
+  if (offered.size() != std::min(nw, max_topics) || requested.size() != std::min(nr, max_topics)) {
+    offered.clear();
+    requested.clear();
+    for (const auto& t : tracked_) {
+      auto& seq = t.writer ? offered : requested;
+      if (seq.size() >= max_topics) continue;
+      hil_idl::TopicCount tc;
+      tc.topic(std::string(topic_name(t.topic)));
+      seq.push_back(tc);
+    }
+  }
+  std::size_t iw = 0;
+  std::size_t ir = 0;
+  std::uint64_t liveliness = 0;
+  std::uint64_t lost = 0;
+  for (const auto& t : tracked_) {
+    if (t.writer) {
+      if (iw < offered.size()) offered[iw++].count(t.writer->counters().offered_deadline_missed);
+    } else {
+      const auto c = t.reader->counters();
+      if (ir < requested.size()) requested[ir++].count(c.requested_deadline_missed);
+      liveliness += c.liveliness_changed;
+      lost += c.samples_lost;
+    }
+  }
+  const ProcSample proc = read_proc_self();
+  health_.stamp().frame_seq(stats_.last.frame_seq);
+  health_.stamp().frame_stamp_ns(stats_.last.frame_stamp_ns);
+  health_.state(effective_state());
+  health_.cycle_count(stats_.cycles);
+  health_.liveliness_changes(liveliness);
+  health_.samples_lost(lost);
+  health_.rejected_inputs(stats_.rejected_inputs);
+  health_.compute_p50_ns(stats_.compute.percentile(0.50));
+  health_.compute_p99_ns(stats_.compute.percentile(0.99));
+  health_.compute_max_ns(stats_.compute.max());
+  health_.cpu_percent(cpu_percent(proc_last_, proc));
+  health_.rss_bytes(proc.rss_bytes);
+  proc_last_ = proc;
+  stats_.compute.clear();
+  health_writer_->write(health_);
+}
+
+void ServiceRuntime::broadcast_shutdown(const std::string& why) {
+  if (command_writer_ == nullptr) return;
+  command_.stamp().frame_seq(stats_.last.frame_seq);
+  command_.stamp().frame_stamp_ns(stats_.last.frame_stamp_ns);
+  command_.command_seq(++command_seq_);
+  command_.kind(hil_idl::RIG_CMD_SHUTDOWN);
+  command_.target("");
+  command_.argument(why);
+  command_writer_->write(command_);
+  wait_acked(command_writer_->native(), 2.0);
+}
+
+void ServiceRuntime::final_status() {
+  if (!participant_ || status_writer_ == nullptr) return;
+  const std::string why = stop_reason();
+  set_state(hil_idl::PROCESS_STOPPED, why.empty() ? detail_ : why.c_str());
+  publish_status();
+  wait_acked(status_writer_->native(), 0.5);
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,197 @@
+// hil-valve-controller: step 2 of the cascade (hil::control::ValveLaw from
+// make_valve_law, with a GainGuard: the objects hil sim's ControlStack
+// runs). Per frame k it waits for hil/plant_state k AND hil/force_demand k,
+// then publishes hil/valve_command k using the gains in force (the same
+// rule as the force controller). passive: a zero command; open_loop: the
+// scenario's i_sv(t) table at the state's time.
+//
+// Rejected input (PlantState invalid or non-finite, a non-finite demand):
+// the valve law holds its command; counted and logged once per status period.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <optional>
+
+#include "hil/control/gains.h"
+#include "hil/control/valve_loop.h"
+#include "hil/ingest/ingest.h"
+#include "hil/rig/rig.h"
+#include "hil/sim/open_loop_table.h"
+#include "hil/transport/convert.h"
+
+namespace {
+
+using hil::rig::ServiceRuntime;
+using hil::rig::Topic;
+namespace tr = hil::transport;
+
+class ValveService {
+ public:
+  ValveService(ServiceRuntime& rt, const hil::rig::InjectedDelay& delay)
+      : rt_(rt),
+        delay_(delay),
+        mode_(rt.scenario().controller.mode),
+        guard_(rt.scenario().controller.gains),
+        inbox_(guard_),
+        gate_(rt.scenario().controller.uses_tuner() && rt.rig().mode == hil::rig::TimingMode::lockstep,
+              static_cast<std::int64_t>(rt.rig().timing.gains_timeout_s * 1e9)),
+        state_r_(rt.reader<Topic::plant_state>()),
+        demand_r_(rt.reader<Topic::force_demand>()),
+        gains_r_(rt.reader<Topic::gains>()),
+        command_w_(rt.writer<Topic::valve_command>()) {
+    const auto& c = rt.scenario().controller;
+    if (c.uses_cascade()) {
+      valve_ = hil::control::make_valve_law(c.control.valve);
+      valve_->reset();
+    }
+    if (mode_ == hil::config::ControllerMode::open_loop) open_loop_.emplace(c.open_loop.file);
+    waiter_.add(state_r_);
+    waiter_.add(demand_r_);
+    waiter_.add(gains_r_);
+    rt_.watch_commands(waiter_);
+    rt_.on_report([this] { report(); });
+  }
+
+  int run() {
+    rt_.announce_ready();
+    rt_.enter_realtime();
+    while (rt_.running()) {
+      take_inputs();
+      if (hil::rig::aligned(join_, state_, demand_)) {
+        bool timed_out = false;
+        if (gate_.ready(state_.seq(), inbox_, hil::rig::monotonic_ns(), timed_out)) {
+          if (timed_out) ++gains_timeouts_;
+          step();
+          rt_.housekeeping();
+          continue;
+        }
+        waiter_.wait(std::chrono::nanoseconds(std::min<std::int64_t>(gate_.remaining_ns(hil::rig::monotonic_ns()),
+                                                                     10'000'000)));
+      } else {
+        waiter_.wait(std::chrono::milliseconds(100));
+      }
+      rt_.housekeeping();
+    }
+    return 0;
+  }
+
+ private:
+  void take_inputs() noexcept {
+    while (gains_r_.take(gains_idl_)) {
+      tr::from_idl(gains_idl_, gains_);
+      inbox_.push(gains_);
+    }
+    while (state_r_.take(state_idl_)) {
+      tr::from_idl(state_idl_, state_in_);
+      state_.offer(state_in_, cursor_, join_);
+    }
+    while (demand_r_.take(demand_idl_)) {
+      tr::from_idl(demand_idl_, demand_in_);
+      demand_.offer(demand_in_, cursor_, join_);
+    }
+    auto& st = rt_.stats();
+    st.stale_inputs = join_.stale;
+    st.skipped_frames = join_.skipped;
+  }
+
+  void step() noexcept {
+    const std::int64_t t0 = hil::rig::monotonic_ns();
+    const hil::PlantState& s = state_.front();
+    const hil::ForceDemand& d = demand_.front();
+    const std::uint64_t k = s.stamp.frame_seq;
+    hil::ValveCommand cmd;
+    cmd.stamp = s.stamp;
+    if (valve_) {
+      inbox_.apply_before(k);
+      cmd = valve_->update(s, d, guard_.gains());
+    } else if (open_loop_) {
+      cmd.i_sv_m = open_loop_->i_sv_m(s.t_s);
+    }
+    auto& st = rt_.stats();
+    hil::rig::InputFault fault = hil::rig::check_state(s);
+    const char* input = "plant_state";
+    if (fault == hil::rig::InputFault::none) {
+      fault = hil::rig::check_demand(d);
+      input = "force_demand";
+    }
+    if (fault != hil::rig::InputFault::none) {
+      reject_.input = input;
+      reject_.note(fault, k, s.reject_mask);
+      ++st.rejected_inputs;
+      ++st.held_cycles;
+    }
+    tr::to_idl(cmd, command_idl_);
+    st.compute.record(hil::rig::monotonic_ns() - t0);
+    delay_.apply(st.cycles);
+    command_w_.write(command_idl_);
+    ++st.cycles;
+    st.last = s.stamp;
+    cursor_.done(k);
+    hil::rig::pop_fronts(state_, demand_);
+  }
+
+  void report() {
+    const std::uint64_t n = reject_.take_unreported();
+    if (n > 0) {
+      spdlog::warn("rejected {} input(s) since the last report ({} in total: {}; valve command held); last: frame {}: "
+                   "{} {}{}",
+                   n, reject_.count, hil::rig::describe_totals(reject_.by_fault), reject_.last_seq, reject_.input, hil::rig::to_string(reject_.last_fault),
+                   reject_.last_mask != 0 ? " (" + hil::ingest::Ingest::describe_rejection(reject_.last_mask) + ")"
+                                          : std::string());
+    }
+    if (guard_.rejected_count() != reported_gain_rejects_) {
+      spdlog::warn("refused {} gain set(s) in total: {}", guard_.rejected_count(), guard_.last_rejection_message());
+      reported_gain_rejects_ = guard_.rejected_count();
+    }
+    if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_ || gains_timeouts_ != reported_gt_) {
+      spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped, {} steps without the "
+                   "expected gains (totals)",
+                   join_.stale, join_.skipped, gains_timeouts_);
+      reported_stale_ = join_.stale;
+      reported_skipped_ = join_.skipped;
+      reported_gt_ = gains_timeouts_;
+    }
+  }
+
+  ServiceRuntime& rt_;
+  const hil::rig::InjectedDelay& delay_;
+  hil::config::ControllerMode mode_;
+  std::unique_ptr<hil::control::ValveLaw> valve_;
+  std::optional<hil::sim::OpenLoopTable> open_loop_;
+  hil::control::GainGuard guard_;
+  hil::rig::GainsInbox inbox_;
+  hil::rig::GainsGate gate_;
+  tr::Reader<hil_idl::PlantState>& state_r_;
+  tr::Reader<hil_idl::ForceDemand>& demand_r_;
+  tr::Reader<hil_idl::Gains>& gains_r_;
+  tr::Writer<hil_idl::ValveCommand>& command_w_;
+  tr::Waiter waiter_;
+  hil::rig::FrameCursor cursor_;
+  hil::rig::JoinCounters join_;
+  hil::rig::InputQueue<hil::PlantState> state_;
+  hil::rig::InputQueue<hil::ForceDemand> demand_;
+  hil::PlantState state_in_;
+  hil::ForceDemand demand_in_;
+  hil::Gains gains_;
+  hil_idl::PlantState state_idl_;
+  hil_idl::ForceDemand demand_idl_;
+  hil_idl::Gains gains_idl_;
+  hil_idl::ValveCommand command_idl_;
+  hil::rig::RejectLog reject_{"plant_state"};
+  std::uint64_t gains_timeouts_ = 0;
+  std::uint64_t reported_gain_rejects_ = 0;
+  std::uint64_t reported_stale_ = 0;
+  std::uint64_t reported_skipped_ = 0;
+  std::uint64_t reported_gt_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ServiceRuntime rt(hil::rig::Role::valve_controller,
+                    "hil-valve-controller: plant state + force demand + gains -> valve command (dynamic "
+                    "sliding-mode valve loop)");
+  hil::rig::InjectedDelay delay;
+  delay.add_options(rt.cli());
+  return rt.main(argc, argv, [&](ServiceRuntime& r) { return ValveService(r, delay).run(); });
+}

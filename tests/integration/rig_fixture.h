@@ -1,0 +1,81 @@
+#pragma once
+// The base fixture of the multi-process tests: children are killed (process
+// group) whatever happens, and at the end nothing new may be left in
+// /dev/shm except the leftovers of a process the test killed on purpose,
+// which the fixture removes first (as hil launch must after a crash).
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "hil/rig/topic_types.h"
+#include "rig_test_util.h"
+
+namespace hil::rig::test {
+
+class RigProcessTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    register_type_objects();  // before any participant of this process (see topic_types.h)
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = test_dir(std::string(info->test_suite_name()) + "_" + info->name());
+    children_ = std::make_unique<Children>(dir_);
+  }
+
+  void TearDown() override {
+    if (HasFailure() && children_) {
+      std::cerr << "logs in " << dir_ << ":\n" << children_->all_logs();
+    }
+    children_.reset();  // SIGKILLs every process group still alive
+    std::set<std::string> expected;
+    for (const auto& f : killed_files_) expected.insert(f);
+    std::vector<std::string> leaked = shm_.leaked();
+    std::set<std::string> to_remove;
+    for (const auto& f : leaked) {
+      if (expected.count(f)) to_remove.insert(f);
+    }
+    const std::size_t removed = ShmWatch::remove(to_remove);
+    if (!killed_files_.empty()) {
+      std::cout << "[measured] /dev/shm leftovers of the SIGKILLed process removed: " << removed << "\n";
+    }
+    leaked = shm_.leaked();
+    std::string list;
+    for (const auto& f : leaked) list += f + " ";
+    EXPECT_TRUE(leaked.empty()) << "left in /dev/shm: " << list;
+  }
+
+  /// SIGKILLs child `name`, remembering its /dev/shm files first.
+  void kill_hard(const std::string& name) {
+    for (auto& f : shm_files_of(children_->pid(name))) killed_files_.insert(f);
+    children_->signal(name, SIGKILL);
+    ASSERT_TRUE(children_->wait(name, std::chrono::milliseconds(5000)));
+  }
+
+  void start_services(const std::string& rig, const std::vector<std::string>& sets,
+                      const std::map<std::string, std::vector<std::string>>& extra = {}) {
+    for (const auto& [name, exe] : services()) {
+      const auto it = extra.find(name);
+      children_->start(name, bin(exe), service_args(rig, sets, it == extra.end() ? std::vector<std::string>{} : it->second));
+    }
+  }
+
+  /// Waits for every child; on a timeout the test fails (and TearDown kills them).
+  void expect_all_exit_cleanly(std::chrono::milliseconds timeout, const std::set<std::string>& except = {}) {
+    ASSERT_TRUE(children_->wait_all(timeout)) << "processes still running after " << timeout.count() << " ms";
+    for (const auto& n : children_->names()) {
+      if (except.count(n)) continue;
+      EXPECT_EQ(children_->exit_code(n), 0) << n << " exit code";
+    }
+  }
+
+  ShmWatch shm_;  // first: the snapshot predates every process of the test
+  std::string dir_;
+  std::unique_ptr<Children> children_;
+  std::set<std::string> killed_files_;
+};
+
+}  // namespace hil::rig::test

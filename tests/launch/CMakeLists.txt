@@ -1,0 +1,21 @@
+# hil launch, the bridge + DAQ stand-in, the deploy/ rig layouts and hil bench,
+# end to end (each test runs the built binaries as separate processes; DDS
+# domains 200..232, see launch_util.h), and the DAQ protocol (unit).
+hil_add_gtest(NAME test_launch
+  SOURCES test_launch.cpp test_bridge.cpp
+  LIBS hil_transport nlohmann_json::nlohmann_json
+  LABELS "integration;dds")
+target_compile_definitions(test_launch PRIVATE HIL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+# The binaries the tests run, those this tree builds (checked once every
+# directory is configured: bench/ comes after tests/).
+function(_hil_test_launch_deps)
+  foreach(t hil hil-launch hil-discovery-server hil-sim hil-bench bench_dds hil-bridge hil-daq-standin
+            hil-plant hil-ingest hil-force-controller hil-valve-controller hil-tuner)
+    if(TARGET ${t})
+      add_dependencies(test_launch ${t})
+    endif()
+  endforeach()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _hil_test_launch_deps)
+
+hil_add_gtest(NAME test_daq_protocol SOURCES test_daq_protocol.cpp LIBS hil_daq_protocol LABELS "unit")

@@ -1,0 +1,246 @@
+// hil launch end to end: a lockstep rig equals hil sim bit for bit; Ctrl-C,
+// a killed child and failing processes stop everything, name the culprit and
+// leave nothing in /dev/shm; restart policies; the deploy/ rig layouts run;
+// every binary answers --help.
+#include <nlohmann/json.hpp>
+
+#include "launch_util.h"
+
+namespace hil::launch::test {
+namespace {
+
+const std::string kDefaultRig = src("configs/rigs/default.yaml");
+
+std::vector<std::string> launch(const std::string& rig, int domain, std::vector<std::string> extra) {
+  std::vector<std::string> a = {bin("hil-launch"), rig, "--set", "domain_id=" + std::to_string(domain)};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+nlohmann::json load_json(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+TEST(Launch, LockstepRunEqualsHilSim) {
+  ShmWatch shm({200});
+  const auto dir = temp_dir("lockstep");
+  const auto r = run(launch(kDefaultRig, 200,
+                            {"--set", "scenario.duration=1", "--out", (dir / "rig.csv").string(), "--metrics",
+                             (dir / "rig.json").string()}),
+                     dir / "launch.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rows: 1000 of 1000 collected (0 incomplete)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[plant]"), std::string::npos) << "children's lines are prefixed";
+
+  const auto scenario = run({bin("hil-launch"), kDefaultRig, "--print-scenario"}, dir / "scenario.log");
+  ASSERT_EQ(scenario.code, 0) << scenario.output;
+  const std::string path = scenario.output.substr(0, scenario.output.find('\n'));
+  EXPECT_TRUE(fs::is_regular_file(path)) << path;
+  const auto s = run({bin("hil-sim"), "--config", path, "--set", "duration=1", "--out", (dir / "sim.csv").string(),
+                      "--metrics", (dir / "sim.json").string()},
+                     dir / "sim.log");
+  ASSERT_EQ(s.code, 0) << s.output;
+
+  // Bit for bit: both files are written by RunCsvWriter with 17 significant digits.
+  const std::string rig_csv = read_file(dir / "rig.csv");
+  const std::string sim_csv = read_file(dir / "sim.csv");
+  EXPECT_GT(rig_csv.size(), 1000U);
+  EXPECT_TRUE(rig_csv == sim_csv) << "hil launch --out differs from hil sim --out";
+  const auto rj = load_json(dir / "rig.json");
+  const auto sj = load_json(dir / "sim.json");
+  EXPECT_EQ(rj["metrics"], sj["metrics"]);
+  EXPECT_EQ(rj["label"], sj["label"]);
+  EXPECT_EQ(rj["steps"], sj["steps"]);
+  EXPECT_EQ(rj["scenario"], sj["scenario"]);
+  EXPECT_EQ(rj["controller_mode"], sj["controller_mode"]);
+  EXPECT_EQ(rj["result"], "ok");
+  EXPECT_EQ(rj["processes"].size(), 5U);
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Launch, SigintStopsEveryChild) {
+  ShmWatch shm({201});
+  const auto dir = temp_dir("sigint");
+  Process p(launch(kDefaultRig, 201, {"--set", "scenario.duration=60", "--progress", "0.5"}), dir / "launch.log");
+  // Mid-run: the collector has rows.
+  ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
+  const auto pids = started_pids(p.output());
+  ASSERT_EQ(pids.size(), 5U) << p.output();
+  p.signal(SIGINT);
+  const int code = p.wait(30s);
+  const std::string out = p.output();
+  EXPECT_EQ(code, 130) << out;  // 128 + SIGINT, documented in hil launch --help
+  EXPECT_NE(out.find("result: interrupted"), std::string::npos) << out;
+  for (const pid_t pid : pids) EXPECT_FALSE(alive(pid)) << "child " << pid << " survived";
+  EXPECT_EQ(out.find("did not stop"), std::string::npos) << "every child stopped on SIGTERM: " << out;
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Launch, KilledChildIsNamedAndSwept) {
+  ShmWatch shm({202});
+  const auto dir = temp_dir("killed");
+  Process p(launch(kDefaultRig, 202, {"--set", "scenario.duration=60", "--progress", "0.5"}), dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
+  // The ingest process: SIGKILL, no chance to clean up its /dev/shm files.
+  const std::string out0 = p.output();
+  const auto at = out0.find("started ingest (pid ");
+  ASSERT_NE(at, std::string::npos) << out0;
+  const pid_t ingest = static_cast<pid_t>(std::stol(out0.substr(at + 20)));
+  ::kill(ingest, SIGKILL);
+  const int code = p.wait(30s);
+  const std::string out = p.output();
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("process 'ingest' failed (signal 9"), std::string::npos) << out;
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  EXPECT_TRUE(shm.orphans().empty()) << "left by the killed child: " << join(shm.orphans()) << "\n" << out;
+  fs::remove_all(dir);
+}
+
+/// A rig file whose processes are the given YAML lines.
+fs::path write_rig(const fs::path& dir, const std::string& processes) {
+  const fs::path p = dir / "rig.yaml";
+  std::ofstream(p) << "name: test\nscenario: " << src("configs/scenarios/paper_road1.yaml")
+                   << "\nmode: lockstep\ntiming: {match_timeout_s: 5}\nprocesses:\n"
+                   << processes;
+  return p;
+}
+
+TEST(Launch, OnFailureRestartsUpToMax) {
+  ShmWatch shm({203});
+  const auto dir = temp_dir("restart");
+  const std::string marker = (dir / "marker").string();
+  // `flaky` fails once, then succeeds; `ingest` (a real service, with a bad
+  // option) fails every time: restarted twice, then the launcher gives up.
+  const auto rig = write_rig(
+      dir, "  flaky: {executable: /bin/sh, args: [-c, 'test -f " + marker + " || { touch " + marker +
+               "; exit 3; }'], restart: on_failure, max_restarts: 2}\n");
+  const auto ok = run({bin("hil-launch"), rig.string(), "--set", "domain_id=203", "--no-collect"}, dir / "ok.log");
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("flaky failed (exit 3): restart 1/2"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("restarted flaky"), std::string::npos) << ok.output;
+
+  const auto rig2 = write_rig(dir, "  ingest: {executable: hil-ingest, args: [--no-such-option], restart: on_failure, "
+                                   "max_restarts: 2}\n");
+  const auto bad = run({bin("hil-launch"), rig2.string(), "--set", "domain_id=203", "--no-collect"}, dir / "bad.log");
+  EXPECT_EQ(bad.code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("restart 1/2"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("restart 2/2"), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find("restart 3/2"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("process 'ingest' failed (exit 2) after 2 restarts"), std::string::npos) << bad.output;
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Launch, NeverRestartFailsNamingIt) {
+  ShmWatch shm({204});
+  const auto dir = temp_dir("never");
+  const auto rig = write_rig(dir,
+                             "  sleeper: {executable: /bin/sleep, args: ['30'], restart: never}\n"
+                             "  broken: {executable: /bin/sh, args: [-c, 'sleep 0.5; exit 4'], restart: never}\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run({bin("hil-launch"), rig.string(), "--set", "domain_id=204", "--no-collect", "--grace", "2"},
+                     dir / "launch.log");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("process 'broken' failed (exit 4) (restart: never)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sleeper stopped"), std::string::npos) << r.output;
+  EXPECT_LT(took, 15.0) << "the other process was not stopped";
+  for (const pid_t pid : started_pids(r.output)) EXPECT_FALSE(alive(pid)) << pid;
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Launch, ConfigurationErrorsNameTheKeyAndStartNothing) {
+  const auto dir = temp_dir("config");
+  const auto rig = write_rig(dir, "  ghost: {executable: hil-no-such-service}\n");
+  const auto r = run({bin("hil-launch"), rig.string()}, dir / "launch.log");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("processes.ghost.executable"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("started"), std::string::npos) << r.output;
+  const auto r2 = run({bin("hil-launch"), kDefaultRig, "--set", "timing.no_such_key=1"}, dir / "launch2.log");
+  EXPECT_EQ(r2.code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("timing.no_such_key"), std::string::npos) << r2.output;
+  fs::remove_all(dir);
+}
+
+TEST(Deploy, SingleHostRig) {
+  ShmWatch shm({209});
+  const auto dir = temp_dir("single_host");
+  const auto r = run(launch(src("deploy/rigs/single_host.yaml"), 209,
+                            {"--set", "scenario.duration=0.5", "--metrics", (dir / "m.json").string()}),
+                     dir / "launch.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(load_json(dir / "m.json")["steps"], 500);
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Deploy, MultiHostUdpRigOnLoopback) {
+  ShmWatch shm({210});
+  const auto dir = temp_dir("multi_host");
+  const auto r = run(launch(src("deploy/rigs/multi_host_udp.yaml"), 210,
+                            {"--set", "scenario.duration=0.5", "--set", "transport.discovery_servers=[127.0.0.1:11830]",
+                             "--metrics", (dir / "m.json").string()}),
+                     dir / "launch.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(load_json(dir / "m.json")["steps"], 500);
+  EXPECT_NE(r.output.find("discovery server 0 listening on 127.0.0.1:11830"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("discovery_server stopped"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("still running"), std::string::npos) << "the server is stopped at once, no grace: " << r.output;
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Binaries, EveryOneAnswersHelp) {
+  const auto dir = temp_dir("help");
+  std::vector<std::string> names = {"hil",        "hil-launch",           "hil-bench",
+                                    "hil-sim",    "hil-bridge",           "hil-daq-standin",
+                                    "hil-plant",  "hil-ingest",           "hil-force-controller",
+                                    "hil-valve-controller", "hil-tuner",  "bench_dds"};
+  // And whatever else of ours is built (hil-*, bench_*).
+  for (const auto& e : fs::directory_iterator(HIL_BIN_DIR)) {
+    const std::string n = e.path().filename().string();
+    if ((n.rfind("hil-", 0) == 0 || n.rfind("bench_", 0) == 0) &&
+        std::find(names.begin(), names.end(), n) == names.end()) {
+      names.push_back(n);
+    }
+  }
+  for (const auto& n : names) {
+    if (!fs::exists(bin(n))) {
+      ADD_FAILURE() << n << " is not built";
+      continue;
+    }
+    const auto r = run({bin(n), "--help"}, dir / (n + ".log"), 20s);
+    EXPECT_EQ(r.code, 0) << n << " --help:\n" << r.output;
+    EXPECT_GT(r.output.size(), 40U) << n << " --help printed nothing useful:\n" << r.output;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Bench, QuickRunReportsEveryFigure) {
+  ShmWatch shm({211});
+  const auto dir = temp_dir("bench");
+  const auto r = run({bin("hil-bench"), "--no-google", "--duration", "2", "--raw-duration", "1", "--domain", "211",
+                      "--set", "scenario.duration=1", "--out", (dir / "bench.json").string(), "--work-dir",
+                      (dir / "work").string()},
+                     dir / "bench.log", 120s);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = load_json(dir / "bench.json");
+  ASSERT_TRUE(j.contains("raw_ring")) << j.dump(2);
+  EXPECT_GT(j["raw_ring"]["BM_RawDdsRing/hops:4/waitset"]["p99_us"].get<double>(), 0.0);
+  ASSERT_TRUE(j.contains("rig_realtime")) << j.dump(2);
+  EXPECT_GT(j["rig_realtime"]["loop_latency_us"]["samples"].get<double>(), 500.0);
+  EXPECT_TRUE(j["rig_realtime"].contains("p99_ratio_to_raw_ring"));
+  ASSERT_TRUE(j.contains("lockstep")) << j.dump(2);
+  EXPECT_GT(j["lockstep"]["rig_steps_per_s"].get<double>(), 0.0);
+  EXPECT_GT(j["lockstep"]["sim_steps_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["targets"].size(), 3U);
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hil::launch::test

@@ -1,0 +1,365 @@
+// hil bench: the project's benchmarks and the rig's timing, each against a
+// baseline measured in the same run on the same machine.
+//
+//   hil bench --out out/bench.json                    # the documented figures (60 s real-time run)
+//   hil bench --duration 2 --raw-duration 2 --no-google --out b.json   # quick
+//
+//  1. every Google Benchmark program beside this executable (bench_sim,
+//     bench_fuzzy, ...: bench_* except bench_dds), JSON collected;
+//  2. (a) bench_dds: a raw Fast DDS ring with the rig loop's 4 hops (plant ->
+//     ingest -> force -> valve -> plant) at 1 kHz, round trip p50/p99/max
+//     (wait-set and listener wake-ups), and the same ring over pipes (the
+//     OS floor);
+//  3. (b) the real rig in real time at 1 kHz (configs/rigs/realtime.yaml)
+//     for --duration s: the loop latency of every cycle (valve command back
+//     at the launcher - the sensor frame's stamp), p50/p99/max, DDS deadline
+//     misses and commands the plant missed; p99 as a ratio to (a)'s p99;
+//  4. (c) the lockstep rig (configs/rigs/default.yaml) against `hil sim` on
+//     the same scenario: steps per second of each, and their ratio.
+// Targets (reported, met or not): rig p99 <= 2x the raw ring's p99; zero
+// deadline misses at 1 kHz; lockstep >= 10x real time.
+#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef HIL_SOURCE_DIR
+#define HIL_SOURCE_DIR "."
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+fs::path self_dir() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : p.parent_path();
+}
+
+std::string loadavg() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+/// Runs `args` with stdout+stderr into `log`. @return exit code (128+N on signal N)
+int run(const std::vector<std::string>& args, const fs::path& log, bool echo) {
+  if (echo) {
+    std::string line = " ";
+    for (const auto& a : args) line += " " + a;
+    std::cout << line << "\n" << std::flush;
+  }
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+    }
+    ::execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot execute %s: %s\n", argv[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  if (fd >= 0) ::close(fd);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
+}
+
+std::optional<json> read_json(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) return std::nullopt;
+  try {
+    return json::parse(f);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string tail(const fs::path& log, std::size_t lines = 15) {
+  std::ifstream f(log);
+  std::vector<std::string> all;
+  std::string l;
+  while (std::getline(f, l)) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += "    " + all[i] + "\n";
+  return out;
+}
+
+/// The benchmark `name` in a Google Benchmark JSON (its full name carries
+/// suffixes: "BM_x/hops:4/waitset/iterations:1000/manual_time").
+const json* find_benchmark(const json& j, const std::string& name) {
+  if (!j.contains("benchmarks")) return nullptr;
+  for (const auto& b : j["benchmarks"]) {
+    const std::string n = b.value("name", "");
+    if (n == name || n.rfind(name + "/", 0) == 0) return &b;
+  }
+  return nullptr;
+}
+
+double num(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0; }
+
+/// `v` with `prec` decimals; prec < 0: %g.
+std::string fmt(int prec, double v) {
+  char b[64];
+  if (prec < 0) {
+    std::snprintf(b, sizeof b, "%g", v);
+  } else {
+    std::snprintf(b, sizeof b, "%.*f", prec, v);
+  }
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"hil bench: benchmarks and the rig's timing against raw Fast DDS, measured in the same run"};
+  std::string out_path;
+  double duration_s = 60.0;
+  double raw_duration_s = 20.0;
+  std::string rt_rig = std::string(HIL_SOURCE_DIR) + "/configs/rigs/realtime.yaml";
+  std::string ls_rig = std::string(HIL_SOURCE_DIR) + "/configs/rigs/default.yaml";
+  std::vector<std::string> sets;
+  int domain = -1;
+  bool no_google = false, no_raw = false, no_realtime = false, no_lockstep = false, collect = false;
+  std::string work_dir;
+  cli.add_option("--out,-o", out_path, "JSON with every figure");
+  cli.add_option("--duration", duration_s, "seconds of the real-time rig run (b)")->capture_default_str();
+  cli.add_option("--raw-duration", raw_duration_s, "seconds of each raw ring benchmark (a)")->capture_default_str();
+  cli.add_option("--realtime-rig", rt_rig, "rig file of (b)")->capture_default_str();
+  cli.add_option("--lockstep-rig", ls_rig, "rig file of (c)")->capture_default_str();
+  cli.add_option("--set", sets, "forwarded to both rig runs (e.g. --set transport.transport=shm)");
+  cli.add_option("--domain", domain, "DDS domain of the rig runs and the raw ring (default: the rigs' own, ring 231)");
+  cli.add_flag("--no-google", no_google, "skip the Google Benchmark programs (bench_sim, bench_fuzzy, ...)");
+  cli.add_flag("--no-raw", no_raw, "skip (a)");
+  cli.add_flag("--no-realtime", no_realtime, "skip (b)");
+  cli.add_flag("--no-lockstep", no_lockstep, "skip (c)");
+  cli.add_flag("--collect", collect, "(b) with the launcher's RunCollector (rows and metrics; more load)");
+  cli.add_option("--work-dir", work_dir, "where the logs and intermediate JSON go (default: a temporary directory)");
+  CLI11_PARSE(cli, argc, argv);
+
+  const fs::path bin = self_dir();
+  const fs::path work = work_dir.empty() ? fs::temp_directory_path() / ("hil_bench_" + std::to_string(::getpid()))
+                                         : fs::path(work_dir);
+  fs::create_directories(work);
+  utsname u{};
+  ::uname(&u);
+  json result;
+  result["machine"] = {{"cpus", std::thread::hardware_concurrency()},
+                       {"kernel", std::string(u.release)},
+                       {"loadavg_before", loadavg()}};
+  std::cout << "hil bench: " << std::thread::hardware_concurrency() << " CPUs, load " << loadavg() << "; logs in "
+            << work.string() << "\n";
+  std::vector<std::string> rig_sets;
+  for (const auto& s : sets) rig_sets.insert(rig_sets.end(), {"--set", s});
+  if (domain >= 0) rig_sets.insert(rig_sets.end(), {"--set", "domain_id=" + std::to_string(domain)});
+  int failures = 0;
+
+  // ---- 1. Google Benchmark programs -----------------------------------------------
+  if (!no_google) {
+    json g = json::object();
+    std::vector<fs::path> programs;
+    for (const auto& e : fs::directory_iterator(bin)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("bench_", 0) == 0 && n != "bench_dds" && ::access(e.path().c_str(), X_OK) == 0) programs.push_back(e.path());
+    }
+    std::sort(programs.begin(), programs.end());
+    for (const auto& p : programs) {
+      const std::string n = p.filename().string();
+      std::cout << "\n== " << n << " ==\n";
+      const fs::path js = work / (n + ".json");
+      const int rc = run({p.string(), "--benchmark_format=console", "--benchmark_out_format=json",
+                          "--benchmark_out=" + js.string()},
+                         work / (n + ".log"), true);
+      const auto j = read_json(js);
+      if (rc != 0 || !j) {
+        ++failures;
+        std::cout << "  " << n << " failed (exit " << rc << "):\n" << tail(work / (n + ".log"));
+        continue;
+      }
+      g[n] = *j;
+      for (const auto& b : (*j)["benchmarks"]) {
+        std::cout << "  " << b.value("name", "") << ": "
+                  << fmt(-1, num(b, "real_time")) << " " << b.value("time_unit", "");
+        for (const char* c : {"rt_factor", "steps_per_s", "items_per_second"}) {
+          if (b.contains(c)) std::cout << ", " << c << " " << fmt(-1, num(b, c));
+        }
+        std::cout << "\n";
+      }
+    }
+    result["google_benchmark"] = g;
+  }
+
+  // ---- 2. (a) the raw Fast DDS ring -------------------------------------------------
+  std::optional<double> raw_p99_us;
+  if (!no_raw) {
+    std::cout << "\n== (a) raw Fast DDS ring, 4 hops, 1 kHz, " << raw_duration_s << " s each ==\n";
+    const fs::path js = work / "bench_dds.json";
+    std::vector<std::string> args = {(bin / "bench_dds").string(), "--hil_duration_s=" + fmt(-1, raw_duration_s),
+                                     "--benchmark_filter=hops:4", "--benchmark_format=console",
+                                     "--benchmark_out_format=json", "--benchmark_out=" + js.string()};
+    if (domain >= 0) args.push_back("--hil_domain=" + std::to_string(domain));
+    const int rc = run(args, work / "bench_dds.log", true);
+    const auto j = read_json(js);
+    if (rc != 0 || !j) {
+      ++failures;
+      std::cout << "  bench_dds failed (exit " << rc << "):\n" << tail(work / "bench_dds.log");
+    } else {
+      json raw = json::object();
+      for (const char* name : {"BM_RawDdsRing/hops:4/waitset", "BM_RawDdsRing/hops:4/listener", "BM_PipeRing/hops:4"}) {
+        const json* b = find_benchmark(*j, name);
+        if (b == nullptr) continue;
+        raw[name] = {{"p50_us", num(*b, "p50_us")}, {"p90_us", num(*b, "p90_us")}, {"p99_us", num(*b, "p99_us")},
+                     {"max_us", num(*b, "max_us")}, {"samples", num(*b, "samples")}, {"timeouts", num(*b, "timeouts")}};
+        std::cout << "  " << name << ": p50 " << fmt(0, num(*b, "p50_us"))
+                  << " us, p99 " << fmt(0, num(*b, "p99_us")) << " us, max " << fmt(0, num(*b, "max_us"))
+                  << " us (" << num(*b, "samples") << " round trips, " << num(*b, "timeouts") << " timeouts)\n";
+      }
+      if (raw.contains("BM_RawDdsRing/hops:4/waitset")) raw_p99_us = raw["BM_RawDdsRing/hops:4/waitset"]["p99_us"].get<double>();
+      result["raw_ring"] = raw;
+      result["raw_ring_google_benchmark"] = *j;
+    }
+  }
+
+  // ---- 3. (b) the rig in real time -----------------------------------------------------
+  json targets = json::object();
+  if (!no_realtime) {
+    std::cout << "\n== (b) the rig in real time: " << rt_rig << ", " << duration_s << " s ==\n";
+    const fs::path js = work / "rig_realtime.json";
+    std::vector<std::string> args = {(bin / "hil-launch").string(), rt_rig, "--set",
+                                     "scenario.duration=" + fmt(-1, duration_s), "--loop-latency", "--metrics",
+                                     js.string(), "--progress", "10"};
+    if (!collect) args.push_back("--no-collect");
+    args.insert(args.end(), rig_sets.begin(), rig_sets.end());
+    const int rc = run(args, work / "rig_realtime.log", true);
+    const auto j = read_json(js);
+    if (rc != 0 || !j || !j->contains("loop_latency_us")) {
+      ++failures;
+      std::cout << "  the real-time rig run failed (exit " << rc << "):\n" << tail(work / "rig_realtime.log");
+    } else {
+      const json& lat = (*j)["loop_latency_us"];
+      std::uint64_t plant_held = 0;
+      for (const auto& p : (*j)["processes"]) {
+        if (p.value("name", "") == "plant" && p.contains("held_cycles")) plant_held = p["held_cycles"].get<std::uint64_t>();
+      }
+      // DDS deadline misses of the run itself (the launcher's counts when the
+      // plant ended the run; a deadline keeps counting during the shutdown).
+      const std::uint64_t dl_total = j->value("deadline_missed", std::uint64_t{0});
+      const std::uint64_t dl = j->value("deadline_missed_until_end_of_run", dl_total);
+      // The loop's own deadline at 1 kHz: a command back later than one
+      // period, or never, misses the plant's next tick.
+      const auto late = lat.value("over_period", std::uint64_t{0});
+      const auto unanswered = lat.value("unanswered_frames", std::uint64_t{0});
+      json rt = {{"rig", rt_rig},
+                 {"duration_s", duration_s},
+                 {"loop_latency_us", lat},
+                 {"cycles_over_one_period", late},
+                 {"frames_unanswered", unanswered},
+                 {"dds_deadline_missed_in_run", dl},
+                 {"dds_deadline_missed_total_incl_shutdown", dl_total},
+                 {"plant_held_cycles", plant_held},
+                 {"safe_state_entries", j->value("safe_state_entries", std::uint64_t{0})},
+                 {"processes", (*j)["processes"]},
+                 {"launcher", *j}};
+      std::cout << "  loop latency: p50 " << fmt(0, num(lat, "p50")) << " us, p99 " << fmt(0, num(lat, "p99"))
+                << " us, max " << fmt(0, num(lat, "max")) << " us (" << num(lat, "samples") << " cycles)\n"
+                << "  cycles over one period: " << late << ", frames never answered: " << unanswered
+                << "; DDS deadline misses in the run: " << dl << " (" << dl_total
+                << " including the shutdown); plant held cycles: " << plant_held << "; safe state entered "
+                << rt["safe_state_entries"] << " times\n";
+      if (raw_p99_us && *raw_p99_us > 0) {
+        const double ratio = num(lat, "p99") / *raw_p99_us;
+        rt["p99_ratio_to_raw_ring"] = ratio;
+        std::cout << "  p99 ratio to the raw 4-hop ring (wait-set): " << fmt(2, ratio) << " (target <= 2)\n";
+        targets["p99_loop_latency_le_2x_raw"] = {{"value", ratio}, {"target", 2.0}, {"met", ratio <= 2.0}};
+      }
+      const std::uint64_t misses = late + unanswered + dl;
+      targets["zero_deadline_misses"] = {{"value", misses}, {"target", 0}, {"met", misses == 0}};
+      result["rig_realtime"] = rt;
+    }
+  }
+
+  // ---- 4. (c) lockstep vs hil sim -------------------------------------------------------
+  if (!no_lockstep) {
+    std::cout << "\n== (c) lockstep rig vs hil sim: " << ls_rig << " ==\n";
+    const fs::path ls_json = work / "rig_lockstep.json";
+    std::vector<std::string> args = {(bin / "hil-launch").string(), ls_rig, "--metrics", ls_json.string(), "--progress",
+                                     "10"};
+    args.insert(args.end(), rig_sets.begin(), rig_sets.end());
+    const int rc = run(args, work / "rig_lockstep.log", true);
+    const auto lj = read_json(ls_json);
+    // The scenario file of the rig, for hil sim.
+    const fs::path scen_log = work / "scenario.txt";
+    std::vector<std::string> pargs = {(bin / "hil-launch").string(), ls_rig, "--print-scenario"};
+    pargs.insert(pargs.end(), rig_sets.begin(), rig_sets.end());
+    const int prc = run(pargs, scen_log, false);
+    std::string scenario;
+    std::ifstream(scen_log) >> scenario;
+    const fs::path sim_json = work / "sim.json";
+    std::vector<std::string> sargs = {(bin / "hil-sim").string(), "--config", scenario, "--metrics", sim_json.string()};
+    for (const auto& s : sets) {
+      if (s.rfind("scenario.", 0) == 0) sargs.insert(sargs.end(), {"--set", s.substr(9)});
+    }
+    const int src = prc == 0 ? run(sargs, work / "sim.log", true) : prc;
+    const auto sj = read_json(sim_json);
+    if (rc != 0 || !lj || src != 0 || !sj) {
+      ++failures;
+      std::cout << "  failed (hil launch exit " << rc << ", hil sim exit " << src << "):\n"
+                << tail(work / "rig_lockstep.log") << tail(work / "sim.log");
+    } else {
+      const double rig_sps = num(*lj, "steps_per_s");
+      const double rig_rtf = num(*lj, "real_time_factor");
+      const double sim_rtf = num(*sj, "real_time_factor");
+      // hil sim's steps per second: steps / wall = real-time factor x rate.
+      const double rate_hz = rig_rtf > 0 ? rig_sps / rig_rtf : 1000.0;
+      const double sim_sps = sim_rtf * rate_hz;
+      const double ratio = sim_sps > 0 ? rig_sps / sim_sps : 0.0;
+      std::cout << "  lockstep rig: " << fmt(0, rig_sps) << " steps/s (" << fmt(2, rig_rtf)
+                << "x real time); hil sim: " << fmt(0, sim_sps) << " steps/s (" << fmt(1, sim_rtf)
+                << "x real time); ratio rig / sim " << fmt(4, ratio) << "\n";
+      result["lockstep"] = {{"rig", ls_rig},         {"scenario", scenario},   {"rig_steps_per_s", rig_sps},
+                            {"rig_real_time_factor", rig_rtf}, {"sim_steps_per_s", sim_sps},
+                            {"sim_real_time_factor", sim_rtf}, {"ratio_rig_to_sim", ratio}, {"launcher", *lj}};
+      targets["lockstep_ge_10x_real_time"] = {{"value", rig_rtf}, {"target", 10.0}, {"met", rig_rtf >= 10.0}};
+    }
+  }
+
+  result["targets"] = targets;
+  result["machine"]["loadavg_after"] = loadavg();
+  std::cout << "\n== targets ==\n";
+  for (const auto& [name, t] : targets.items()) {
+    std::cout << "  " << name << ": " << t["value"] << " (target " << t["target"] << "): "
+              << (t["met"].get<bool>() ? "met" : "NOT met") << "\n";
+  }
+  std::cout << "load average after: " << loadavg() << "\n";
+  if (!out_path.empty()) {
+    if (fs::path(out_path).has_parent_path()) fs::create_directories(fs::path(out_path).parent_path());
+    std::ofstream(out_path) << result.dump(2) << "\n";
+    std::cout << "wrote " << out_path << "\n";
+  }
+  if (work_dir.empty() && failures == 0) fs::remove_all(work);
+  return failures == 0 ? 0 : 1;
+}
