@@ -5,10 +5,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 bash tools/build.sh
-# Independent readers used by tests (MCAP decoding, the monitor page), from npm.
-for js in tools/js tools/web; do
-  if [ -f "$js/install.sh" ]; then bash "$js/install.sh"; fi
-done
+# Independent readers used by the rig's tests (MCAP decoding, the monitor
+# page), from npm: only needed when the rig is built (-DHIL_WITH_RIG=ON).
+if grep -q '^HIL_WITH_RIG:BOOL=ON' build/CMakeCache.txt 2>/dev/null; then
+  for js in tools/js tools/web; do
+    if [ -f "$js/install.sh" ]; then bash "$js/install.sh"; fi
+  done
+fi
 jobs="${HIL_TEST_JOBS:-$(nproc)}"
 # Multi-process tests use distinct DDS domain ids, so they may run in parallel.
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
