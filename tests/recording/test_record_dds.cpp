@@ -61,7 +61,6 @@ std::int64_t source_ts(std::size_t topic, std::uint64_t k) {
 
 TEST(RecordDds, EveryTypeRecordedAndReadBackByNode) {
   transport::set_intraprocess_delivery(false);
-  const auto shm_before = shm_files();
   const auto dir = temp_dir("everytype");
   const fs::path session = dir / "every.db3";
   constexpr std::uint64_t kN = 12;
@@ -149,7 +148,7 @@ TEST(RecordDds, EveryTypeRecordedAndReadBackByNode) {
     }
     write_file(dir / "expected.json", expected.dump());
   }
-  EXPECT_TRUE(shm_orphans(shm_before).empty());
+  EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
   if (const auto why = node_unavailable(); !why.empty()) {
     GTEST_SKIP() << "MCAP read-back by the Node.js readers skipped: " << why;
   }
@@ -226,7 +225,6 @@ struct Publisher {
 
 TEST(RecordProcess, SigkillLeavesReadableFile) {
   transport::set_intraprocess_delivery(false);
-  const auto shm_before = shm_files();
   const auto dir = temp_dir("sigkill");
   const auto rig_file = write_rig(dir, 133);
   const auto rig = rig::load_rig(rig_file.string());
@@ -236,6 +234,7 @@ TEST(RecordProcess, SigkillLeavesReadableFile) {
                    dir / "record.log");
   Publisher pub;
   Clock::time_point killed_at;
+  std::set<std::string> held;  // what the recorder had in /dev/shm
   {
     transport::Participant p(loopback(133, "sigkill_pub"));
     transport::Writer<hil_idl::SensorFrame> w(p, "hil/sensor_frame", rig.qos_of(rig::Topic::sensor_frame));
@@ -243,6 +242,7 @@ TEST(RecordProcess, SigkillLeavesReadableFile) {
     std::this_thread::sleep_for(300ms);  // the recorder's writer thread is up
     std::thread t([&] { pub.run(w, 1000.0, 100000); });
     std::this_thread::sleep_for(2000ms);
+    held = shm_files_of(recorder.pid());
     recorder.signal(SIGKILL);  // while samples keep coming
     killed_at = Clock::now();
     std::this_thread::sleep_for(200ms);
@@ -278,7 +278,10 @@ TEST(RecordProcess, SigkillLeavesReadableFile) {
   EXPECT_NE(info.output.find("NOT finalized"), std::string::npos) << info.output;
   const auto exp = run({bin("hil-bag"), "export", session.string(), "--csv", (dir / "csv").string()}, dir / "exp.log");
   EXPECT_EQ(exp.code, 0) << exp.output;
-  EXPECT_TRUE(shm_orphans(shm_before).empty());
+  EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
+  // The rig file's transport is UDP only: a killed recorder leaves nothing in /dev/shm.
+  EXPECT_TRUE(held.empty()) << *held.begin();
+  for (const auto& f : held) EXPECT_FALSE(fs::exists("/dev/shm/" + f)) << "left behind: " << f;
   fs::remove_all(dir);
 }
 

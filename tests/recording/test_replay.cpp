@@ -86,7 +86,6 @@ struct Sink {
 
 TEST(Replay, TimingWindowLoopRemapStep) {
   transport::set_intraprocess_delivery(false);
-  const auto shm_before = shm_files();
   const auto dir = temp_dir("replay");
   const auto file = make_session(dir);
   SessionReader session(file.string());
@@ -214,7 +213,7 @@ TEST(Replay, TimingWindowLoopRemapStep) {
       EXPECT_THROW(Replayer(pub, session, b), std::invalid_argument);
     }
   }
-  EXPECT_TRUE(shm_orphans(shm_before).empty());
+  EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
   fs::remove_all(dir);
 }
 

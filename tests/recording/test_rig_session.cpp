@@ -99,7 +99,6 @@ nlohmann::json expected_from_sqlite(const SessionReader& r) {
 
 TEST(RigSession, LockstepRecordExportsRunCsvAndMcap) {
   transport::set_intraprocess_delivery(false);
-  const auto shm_before = shm_files();
   const auto dir = temp_dir("rig");
   const auto run = record_rig(dir, 136, 0.5, true);
   ASSERT_TRUE(run.ok);
@@ -146,7 +145,7 @@ TEST(RigSession, LockstepRecordExportsRunCsvAndMcap) {
   // MCAP: decoded by the Node.js readers, every value equal to the SQLite file's.
   SessionReader r(run.session.string());
   write_file(dir / "expected.json", expected_from_sqlite(r).dump());
-  EXPECT_TRUE(shm_orphans(shm_before).empty());
+  EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
   if (const auto why = node_unavailable(); !why.empty()) {
     GTEST_SKIP() << "MCAP read-back by the Node.js readers skipped: " << why;
   }
@@ -187,7 +186,6 @@ CompareRun compare_with(const fs::path& dir, const RigRun& rec, std::uint32_t do
 
 TEST(RigSession, CompareForceAndValveControllers) {
   transport::set_intraprocess_delivery(false);
-  const auto shm_before = shm_files();
   const auto dir = temp_dir("compare");
   const auto rec = record_rig(dir, 137, 0.6, false);  // road 1 is flat until 0.3 s
   ASSERT_TRUE(rec.ok);
@@ -223,7 +221,7 @@ TEST(RigSession, CompareForceAndValveControllers) {
                         dir / "none.log");
   EXPECT_EQ(none.code, 1) << none.output;
   EXPECT_NE(none.output.find("did not report RUNNING"), std::string::npos) << none.output;
-  EXPECT_TRUE(shm_orphans(shm_before).empty());
+  EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
   fs::remove_all(dir);
 }
 

@@ -183,40 +183,21 @@ inline transport::ParticipantConfig loopback(std::uint32_t domain, const std::st
   return c;
 }
 
-/// Fast DDS files in /dev/shm now.
-inline std::set<std::string> shm_files() {
-  std::set<std::string> s;
-  for (auto& n : transport::fastdds_shm_files()) s.insert(n);
-  return s;
-}
-
-/// Fast DDS files created since `before` that no live process maps or holds open.
-inline std::vector<std::string> shm_orphans(const std::set<std::string>& before) {
-  std::vector<std::string> fresh;
-  for (auto& n : transport::fastdds_shm_files()) {
-    if (!before.count(n)) fresh.push_back(n);
+/// Fast DDS files in /dev/shm that process `pid` maps or holds open.
+inline std::set<std::string> shm_files_of(pid_t pid) {
+  std::set<std::string> out;
+  const fs::path proc = fs::path("/proc") / std::to_string(pid);
+  std::ifstream maps(proc / "maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    const auto p = line.find("/dev/shm/");
+    if (p != std::string::npos && transport::is_fastdds_shm_name(line.substr(p + 9))) out.insert(line.substr(p + 9));
   }
-  if (fresh.empty()) return {};
-  std::set<std::string> busy;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string n = e.path().filename().string();
-    if (n.empty() || n[0] < '0' || n[0] > '9') continue;
-    std::ifstream maps(e.path() / "maps");
-    std::string line;
-    while (std::getline(maps, line)) {
-      const auto p = line.find("/dev/shm/");
-      if (p != std::string::npos) busy.insert(line.substr(p + 9));
-    }
-    std::error_code ec;
-    for (const auto& fd : fs::directory_iterator(e.path() / "fd", ec)) {
-      std::error_code ec2;
-      const std::string t = fs::read_symlink(fd.path(), ec2).string();
-      if (!ec2 && t.rfind("/dev/shm/", 0) == 0) busy.insert(t.substr(9));
-    }
-  }
-  std::vector<std::string> out;
-  for (auto& n : fresh) {
-    if (!busy.count(n) && fs::exists("/dev/shm/" + n)) out.push_back(n);
+  std::error_code ec;
+  for (const auto& fd : fs::directory_iterator(proc / "fd", ec)) {
+    std::error_code ec2;
+    const std::string t = fs::read_symlink(fd.path(), ec2).string();
+    if (!ec2 && t.rfind("/dev/shm/", 0) == 0 && transport::is_fastdds_shm_name(t.substr(9))) out.insert(t.substr(9));
   }
   return out;
 }
