@@ -177,6 +177,7 @@ class Rig {
     return bin(e);
   }
 
+  /// `extra[process]`: arguments of one process; `extra["*"]`: of every process.
   Rig(std::uint32_t domain, const fs::path& dir, std::map<std::string, std::vector<std::string>> extra = {},
       double duration_s = 60.0)
       : domain_(domain), dir_(dir) {
@@ -184,6 +185,7 @@ class Rig {
       std::vector<std::string> args{exe(p), "--rig", rig_file(), "--name", p, "--set",
                                     "domain_id=" + std::to_string(domain), "--set",
                                     "scenario.duration=" + std::to_string(duration_s), "--log-level", "warn"};
+      for (auto& a : extra["*"]) args.push_back(a);
       for (auto& a : extra[p]) args.push_back(a);
       children_[p] = std::make_unique<Child>(args, dir / (std::string(p) + ".out"), dir / (std::string(p) + ".log"));
     }

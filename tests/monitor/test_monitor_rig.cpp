@@ -43,9 +43,10 @@ MonitoredRun monitored_run(std::uint32_t domain, const std::string& name,
   const fs::path dir = test_dir(name);
   MonitoredRun r;
   {
-    Rig rig(domain, dir, std::move(extra));
     std::vector<std::string> args{"--duration", std::to_string(duration_s), "--period", "0.5", "--json",
                                   "--summary-out", (dir / "summary.json").string()};
+    for (const auto& a : extra["*"]) args.push_back(a);  // the same rig settings for the monitor
+    Rig rig(domain, dir, std::move(extra));
     for (const auto& f : fail_on) {
       args.push_back("--fail-on");
       args.push_back(f);
@@ -69,11 +70,16 @@ MonitoredRun monitored_run(std::uint32_t domain, const std::string& name,
 }
 
 TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
-  const std::vector<std::string> fail_on{"deadline_miss>0", "liveliness_lost>0", "loop_p99_ms>40",
+  // A deadline of 150 periods (150 ms) and a lease of 2 s: a healthy rig on
+  // a 2-core machine shared with parallel tests and builds keeps them (its
+  // scheduling stalls reach tens of ms), while a valve controller 250 ms late
+  // on every command does not.
+  const std::vector<std::string> rig_sets{"--set", "realtime.deadline_periods=150", "--set", "timing.lease_s=2"};
+  const std::vector<std::string> fail_on{"deadline_miss>0", "liveliness_lost>0", "loop_p99_ms>60",
                                          "loop_samples<500"};
-  const MonitoredRun healthy = monitored_run(171, "healthy", {}, 8.0, fail_on);
-  const MonitoredRun delayed =
-      monitored_run(172, "delayed", {{"valve_controller", {"--inject-delay-ms", "80"}}}, 8.0, fail_on);
+  const MonitoredRun healthy = monitored_run(171, "healthy", {{"*", rig_sets}}, 8.0, fail_on);
+  const MonitoredRun delayed = monitored_run(
+      172, "delayed", {{"*", rig_sets}, {"valve_controller", {"--inject-delay-ms", "250"}}}, 8.0, fail_on);
 
   ASSERT_FALSE(healthy.summary.is_null()) << healthy.err;
   ASSERT_FALSE(delayed.summary.is_null()) << delayed.err;
@@ -86,7 +92,7 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   const Json& dm = delayed.summary["metrics"];
   std::cout << "[measured] healthy: loop p50 " << healthy.summary["loop"]["total"]["p50_us"] << " us, p99 "
             << hm["loop_p99_ms"] << " ms, " << hm["loop_samples"] << " frames, deadline misses "
-            << hm["deadline_miss"] << "\n[measured] delayed (valve controller +80 ms): loop p50 "
+            << hm["deadline_miss"] << "\n[measured] delayed (valve controller +250 ms): loop p50 "
             << delayed.summary["loop"]["total"]["p50_us"] << " us, p99 " << dm["loop_p99_ms"]
             << " ms, deadline misses " << dm["deadline_miss"] << " (valve_command "
             << dm["deadline_miss.valve_command"] << ")\n";
@@ -106,14 +112,14 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   // Delayed: the misses are on hil/valve_command, offered by the valve
   // controller (and requested by the plant, its reader). The other data
   // topics keep their deadline: at most the odd miss of a 2-core machine
-  // shared with builds (a scheduling stall > 50 ms), i.e. a few percent of
+  // shared with builds (a scheduling stall > 150 ms), i.e. a few percent of
   // the delayed topic's count.
   EXPECT_EQ(delayed.code, 1) << delayed.err;
   EXPECT_NE(delayed.err.find("FAIL deadline_miss>0"), std::string::npos) << delayed.err;
   const Json* vc = topic(delayed.summary, "valve_command");
   ASSERT_NE(vc, nullptr);
   const int vc_offered = (*vc)["deadline_missed"]["offered"].get<int>();
-  EXPECT_GE(vc_offered, 20) << "8 s at one command per 80 ms, deadline 50 ms";
+  EXPECT_GE(vc_offered, 15) << "~6 s of stepping at one command per 250 ms, deadline 150 ms";
   EXPECT_GT((*vc)["deadline_missed"]["requested"].get<int>(), 0) << "the plant (its reader) misses it too";
   int others = 0;
   for (const auto& k : kDataTopics) {
@@ -131,11 +137,11 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   }
   EXPECT_EQ(valve_offered, vc_offered) << "every offered miss of valve_command is the valve controller's";
   EXPECT_LE(others_offered * 20, valve_offered);
-  // ... and in the loop: each command is written 80 ms after its frame.
+  // ... and in the loop: each command is written 250 ms after its frame.
   const double h50 = healthy.summary["loop"]["total"]["p50_us"].get<double>();
   const double d50 = delayed.summary["loop"]["total"]["p50_us"].get<double>();
   EXPECT_GT(d50, h50);
-  EXPECT_GE(d50, 80e3 * 0.98);
+  EXPECT_GE(d50, 250e3 * 0.98);
   EXPECT_LT(h50, 40e3);
 }
 

@@ -66,7 +66,6 @@ int main(int argc, char** argv) {
   bool quiet = false;
   bool plain = false;
   bool reliable = false;
-  bool no_data_sharing = false;
   bool loop_only = false;
   double lease_s = 2.0;
   std::vector<std::string> fail_on;
@@ -104,8 +103,6 @@ int main(int argc, char** argv) {
   cli.add_option("--web-root", web_root, "directory with public/ and node_modules/ of the page")->capture_default_str();
   cli.add_option("--name", name, "participant name of the monitor")->capture_default_str();
   cli.add_flag("--reliable", reliable, "read RELIABLE instead of BEST_EFFORT (more load on the writers)");
-  cli.add_flag("--no-data-sharing", no_data_sharing,
-               "read through the transport, not the writers' shared-memory pools (more load on the writers)");
   cli.add_flag("--loop-only", loop_only,
                "read only sensor_frame, valve_command and the supervision topics (cheaper; no rate/latency of the "
                "other data topics, no z_s/f_a/f_d charts)");
@@ -140,7 +137,6 @@ int main(int argc, char** argv) {
     }
     mo.name = name;
     mo.reliable = reliable;
-    mo.data_sharing = !no_data_sharing;
     mo.all_topics = !loop_only;
   } catch (const std::exception& e) {
     std::cerr << "hil monitor: error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");

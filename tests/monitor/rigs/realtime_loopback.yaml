@@ -2,8 +2,9 @@
 # bench/monitor: loopback only (shared memory + UDPv4 on 127.0.0.1 with
 # unicast discovery), its own domain per test (--set domain_id=N), no
 # SCHED_FIFO / mlockall (the machine is shared with builds), Health four times
-# a second, and a deadline of 50 periods so that a healthy rig on a loaded
-# 2-core machine keeps it while an injected delay of 80 ms per step does not.
+# a second, and a deadline of 50 periods (the delay test raises it to 150
+# with --set, so that a healthy rig keeps it even beside parallel tests on a
+# loaded 2-core machine while a valve controller 250 ms late does not).
 name: realtime_loopback
 description: "paper road 1, fixed gains, five processes, real time at 1 kHz, loopback, for the monitor's tests"
 scenario: ../../../configs/scenarios/paper_road1.yaml

@@ -31,8 +31,8 @@
 ///    i_sv (valve_command), lambda1..5 (gains).
 ///
 /// Cost on the rig: one more reader per topic, best effort by default (no
-/// acknowledgements for the writers to handle), reading through data sharing
-/// on one host (a writer only notifies it); bench/monitor measures it.
+/// acknowledgements for the writers to handle), no data sharing (a slow
+/// monitor never holds a writer's pool); bench/monitor measures it.
 ///
 /// Threading: DDS threads call the readers' callbacks and the discovery
 /// listener (short critical sections under one mutex); a sampler thread
@@ -69,11 +69,11 @@ struct MonitorOptions {
   std::string name = "monitor";  ///< participant name (other monitors show it as a process)
   double lease_s = 2.0;          ///< without a rig: requested liveliness lease [s] (>= every writer's)
   bool reliable = false;         ///< readers RELIABLE instead of BEST_EFFORT (costs the writers more)
-  /// Same-host data sharing for the monitor's readers: true (default) reads
-  /// from the writers' shared pools like the rig's own readers (a writer then
-  /// only notifies the monitor; no extra copy through the transport), false
-  /// makes every writer send each sample through the transport once more.
-  bool data_sharing = true;
+  /// Same-host data sharing for the monitor's readers. Off (default): each
+  /// writer sends the monitor its samples through the transport. On, a
+  /// best-effort monitor reading from the writers' shared pools stalled the
+  /// rig's valve commands in bench_monitor (Fast DDS 2.9.1), so it stays off.
+  bool data_sharing = false;
   /// false: read only what the loop and the process table need
   /// (sensor_frame, valve_command, gains, rig_command, rig_status, health);
   /// the other data topics then show discovery and Health figures but no
