@@ -22,8 +22,11 @@
 // and cpus: the machine's load is part of the figure.
 //
 // Not registered with ctest; run by hand or by `hil bench`:
-//   bench_recording --benchmark_counters_tabular=true
+//   bench_recording --benchmark_counters_tabular=true [--seconds=5] [--rt-priority=50]
+// (--rt-priority: the replaying thread runs SCHED_FIFO, as `hil replay --rt-priority`.)
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -54,6 +57,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::uint32_t kDomain = 100;  // not used by any test (tests/recording/test_support.h)
 double g_seconds = 5.0;
+int g_rt_priority = 0;
 
 double load1() {
   std::ifstream f("/proc/loadavg");
@@ -183,7 +187,7 @@ std::vector<rec::RecordTopic> topics(bool rig, bool fast) {
 }
 
 struct RunResult {
-  std::uint64_t recorded = 0, lost = 0, published = 0;
+  std::uint64_t recorded = 0, lost = 0, published = 0, queue_dropped = 0;
   double seconds = 0;
   bool kept_rate = true;
 };
@@ -194,12 +198,33 @@ RunResult run_load(const fs::path& path, bool rig, double fast_hz, double second
   tr::set_intraprocess_delivery(false);
   RunResult res;
   tr::Participant pub(loopback("bench_pub"));
-  tr::Participant recp(loopback("bench_rec"));
   Publishers p(pub);
   rec::RecorderOptions o;
   o.path = path.string();
   o.file.overwrite = true;
-  rec::Recorder recorder(recp, topics(true, true), o);
+  // The recorder's participant (and so its DDS receive threads, which inherit
+  // the creating thread's policy) and its writer thread, SCHED_FIFO when asked.
+  std::unique_ptr<tr::Participant> recp;
+  std::unique_ptr<rec::Recorder> recorder_ptr;
+  std::thread maker([&] {
+    if (g_rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = g_rt_priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
+    recp = std::make_unique<tr::Participant>(loopback("bench_rec"));
+    recorder_ptr = std::make_unique<rec::Recorder>(*recp, topics(true, true), o);
+  });
+  maker.join();
+  rec::Recorder& recorder = *recorder_ptr;
+  struct Reset {
+    std::unique_ptr<rec::Recorder>& r;
+    std::unique_ptr<tr::Participant>& p;
+    ~Reset() {
+      r.reset();
+      p.reset();
+    }
+  } reset{recorder_ptr, recp};
   if (!recorder.wait_matched(std::chrono::seconds(15)) || !p.matched()) {
     res.kept_rate = false;
     return res;
@@ -232,7 +257,16 @@ RunResult run_load(const fs::path& path, bool rig, double fast_hz, double second
   recorder.stop("bench");
   for (const auto& c : recorder.counters()) {
     res.recorded += c.recorded;
-    res.lost += c.sequence_gap_samples + c.dds_samples_lost + c.queue_dropped;
+    // A DDS sample-lost event and the sequence gap it leaves are the same sample.
+    res.lost += std::max(c.sequence_gap_samples, c.dds_samples_lost) + c.queue_dropped;
+    res.queue_dropped += c.queue_dropped;
+    if (c.sequence_gap_samples + c.queue_dropped > 0) {
+      std::fprintf(stderr, "  %s: recorded %llu, missing %llu (dds sample_lost %llu, queue %llu)\n", c.name.c_str(),
+                   static_cast<unsigned long long>(c.recorded),
+                   static_cast<unsigned long long>(c.sequence_gap_samples),
+                   static_cast<unsigned long long>(c.dds_samples_lost),
+                   static_cast<unsigned long long>(c.queue_dropped));
+    }
   }
   // A sample the recorder never saw at all (none after it) is lost too.
   if (res.recorded + res.lost < res.published) res.lost += res.published - res.recorded - res.lost;
@@ -315,6 +349,7 @@ void BM_RecordRigLoad(benchmark::State& state) {
   state.counters["raw_rows_per_s"] = raw;
   state.counters["ratio"] = raw > 0 ? rate / raw : 0;
   state.counters["kept_rate"] = r.kept_rate ? 1 : 0;
+  state.counters["queue_dropped"] = static_cast<double>(r.queue_dropped);
   machine(state, l1);
 }
 
@@ -370,6 +405,7 @@ void BM_ReplayTiming(benchmark::State& state) {
                                            });
     rec::ReplayOptions o;
     o.topics = {"hil/plant_state"};
+    o.realtime_priority = g_rt_priority;
     rec::Replayer replayer(pub, session, o);
     replayer.wait_for_readers(1, std::chrono::seconds(15));
     rec::ReplayControl c;
@@ -391,6 +427,8 @@ void BM_ReplayTiming(benchmark::State& state) {
       err.empty() ? 0 : static_cast<double>(*std::max_element(err.begin(), err.end())) * 1e-3;
   state.counters["send_err_p99_us"] = static_cast<double>(st.interval_err_p99_ns) * 1e-3;
   state.counters["late_p99_us"] = static_cast<double>(st.late_p99_ns) * 1e-3;
+  state.counters["send_err_p50_us"] = static_cast<double>(st.interval_err_p50_ns) * 1e-3;
+  state.counters["sched_fifo"] = st.realtime ? 1 : 0;
   machine(state, l1);
 }
 
@@ -407,6 +445,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a.rfind("--seconds=", 0) == 0) {
       g_seconds = std::stod(a.substr(10));
+    } else if (a.rfind("--rt-priority=", 0) == 0) {
+      g_rt_priority = std::stoi(a.substr(14));
     } else {
       rest.push_back(argv[i]);
     }

@@ -30,22 +30,47 @@ class RigProcessTest : public ::testing::Test {
     if (HasFailure() && children_) {
       std::cerr << "logs in " << dir_ << ":\n" << children_->all_logs();
     }
+    std::set<std::string> used = children_->used_files();
+    std::set<long> pids16{static_cast<long>(::getpid() & 0xffff)};
+    for (pid_t p : children_->pids()) pids16.insert(static_cast<long>(p & 0xffff));
     children_.reset();  // SIGKILLs every process group still alive
-    std::set<std::string> expected;
-    for (const auto& f : killed_files_) expected.insert(f);
-    std::vector<std::string> leaked = shm_.leaked();
+    // Ours: a file one of our processes used, a port of our domain, a
+    // data-sharing pool of one of our pids. Other engineers' tests run
+    // meanwhile: their files are not this test's to judge.
+    auto ours = [&](const std::string& f) {
+      return used.count(f) > 0 || killed_files_.count(f) > 0 || of_domain(f) || pids16.count(datasharing_pid16(f)) > 0;
+    };
     std::set<std::string> to_remove;
-    for (const auto& f : leaked) {
-      if (expected.count(f)) to_remove.insert(f);
+    for (const auto& f : shm_.leaked()) {
+      if (ours(f) && !killed_files_.empty() && (killed_files_.count(f) > 0 || of_domain(f))) to_remove.insert(f);
     }
     const std::size_t removed = ShmWatch::remove(to_remove);
     if (!killed_files_.empty()) {
       std::cout << "[measured] /dev/shm leftovers of the SIGKILLed process removed: " << removed << "\n";
     }
-    leaked = shm_.leaked();
     std::string list;
-    for (const auto& f : leaked) list += f + " ";
-    EXPECT_TRUE(leaked.empty()) << "left in /dev/shm: " << list;
+    for (const auto& f : shm_.leaked()) {
+      if (ours(f)) list += f + " ";
+    }
+    EXPECT_TRUE(list.empty()) << "left in /dev/shm: " << list;
+  }
+
+  /// "domain_id=<d>", and remembers d (the test's ports in /dev/shm).
+  std::string domain(int d) {
+    domain_ = d;
+    return "domain_id=" + std::to_string(d);
+  }
+
+  /// A shared-memory port file (or its mutex) of this test's DDS domain: Fast
+  /// DDS derives ports from the domain id (7400 + 250 * domain + ...). After
+  /// a SIGKILL the port mutexes (sem.fastrtps_port<P>_mutex) the killed
+  /// process opened stay behind although it did not hold them mapped.
+  bool of_domain(const std::string& f) const {
+    if (domain_ < 0) return false;
+    const auto p = f.find("fastrtps_port");
+    if (p == std::string::npos) return false;
+    const long port = std::strtol(f.c_str() + p + 13, nullptr, 10);
+    return port >= 7400 + 250 * domain_ && port < 7400 + 250 * (domain_ + 1);
   }
 
   /// SIGKILLs child `name`, remembering its /dev/shm files first.
@@ -76,6 +101,7 @@ class RigProcessTest : public ::testing::Test {
   std::string dir_;
   std::unique_ptr<Children> children_;
   std::set<std::string> killed_files_;
+  int domain_ = -1;  ///< the test's DDS domain (set it before kill_hard)
 };
 
 }  // namespace hil::rig::test

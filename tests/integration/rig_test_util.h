@@ -19,7 +19,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <mutex>
 #include <cstdlib>
 #include <dirent.h>
 #include <filesystem>
@@ -132,8 +135,32 @@ class ShmWatch {
 /// never leaves a process behind.
 class Children {
  public:
-  explicit Children(std::string log_dir) : log_dir_(std::move(log_dir)) {}
-  ~Children() { kill_all(); }
+  /// Also samples, every 100 ms, the /dev/shm files the children and this
+  /// process use (what they must not leave behind).
+  explicit Children(std::string log_dir) : log_dir_(std::move(log_dir)) {
+    sampler_ = std::thread([this] {
+      while (!stop_sampler_.load()) {
+        sample();
+        std::this_thread::sleep_for(100ms);
+      }
+    });
+  }
+  ~Children() {
+    stop_sampler_ = true;
+    if (sampler_.joinable()) sampler_.join();
+    kill_all();
+  }
+  /// The /dev/shm files seen in use by a child or this process so far.
+  std::set<std::string> used_files() {
+    sample();
+    std::lock_guard<std::mutex> lock(mutex_);
+    return used_;
+  }
+  /// Every pid started so far (also of children forgotten after a restart).
+  std::set<pid_t> pids() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pids_;
+  }
   Children(const Children&) = delete;
   Children& operator=(const Children&) = delete;
 
@@ -159,14 +186,16 @@ class Children {
     }
     if (pid > 0) {
       ::setpgid(pid, pid);  // also from the parent: no race with kill_all()
+      std::lock_guard<std::mutex> lock(mutex_);
       procs_[name] = {pid, log, false, 0};
+      pids_.insert(pid);
     }
     return pid;
   }
 
   /// Waits for child `name` to exit. @return false on timeout
   bool wait(const std::string& name, std::chrono::milliseconds timeout) {
-    auto& p = procs_.at(name);
+    Proc& p = proc(name);
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (!p.exited) {
       int status = 0;
@@ -190,32 +219,38 @@ class Children {
     }
     return ok;
   }
-  bool exited(const std::string& name) const { return procs_.at(name).exited; }
+  bool exited(const std::string& name) { return proc(name).exited; }
   /// Exit code (or 128 + signal).
-  int exit_code(const std::string& name) const {
-    const auto& p = procs_.at(name);
+  int exit_code(const std::string& name) {
+    const Proc& p = proc(name);
     if (WIFEXITED(p.status)) return WEXITSTATUS(p.status);
     if (WIFSIGNALED(p.status)) return 128 + WTERMSIG(p.status);
     return -1;
   }
-  pid_t pid(const std::string& name) const { return procs_.at(name).pid; }
-  void signal(const std::string& name, int sig) { ::kill(procs_.at(name).pid, sig); }
-  std::string log(const std::string& name) const { return read_file(procs_.at(name).log); }
+  pid_t pid(const std::string& name) { return proc(name).pid; }
+  void signal(const std::string& name, int sig) { ::kill(proc(name).pid, sig); }
+  std::string log(const std::string& name) { return read_file(proc(name).log); }
   /// Forgets an exited child so its name can be started again (a restart).
-  void forget(const std::string& name) { procs_.erase(name); }
-  std::vector<std::string> names() const {
+  void forget(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    procs_.erase(name);
+  }
+  std::vector<std::string> names() {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::vector<std::string> out;
     for (const auto& [n, p] : procs_) out.push_back(n);
     return out;
   }
   /// Every log, for a failure message.
-  std::string all_logs() const {
+  std::string all_logs() {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::string out;
     for (const auto& [n, p] : procs_) out += "----- " + n + " -----\n" + read_file(p.log);
     return out;
   }
 
   void kill_all() {
+    std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [name, p] : procs_) {
       if (p.exited) continue;
       ::kill(-p.pid, SIGKILL);
@@ -234,9 +269,45 @@ class Children {
     bool exited;
     int status;
   };
+  Proc& proc(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return procs_.at(name);
+  }
+  void sample() {
+    std::vector<pid_t> alive;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      alive.assign(pids_.begin(), pids_.end());  // a reaped child's /proc entry is simply gone
+    }
+    std::set<std::string> seen;
+    for (pid_t pid : alive) {
+      for (auto& f : shm_files_of(pid)) seen.insert(f);
+    }
+    for (auto& f : transport::fastdds_shm_files_of_this_process()) seen.insert(f);
+    std::lock_guard<std::mutex> lock(mutex_);
+    used_.insert(seen.begin(), seen.end());
+  }
+
   std::string log_dir_;
-  std::map<std::string, Proc> procs_;
+  std::mutex mutex_;
+  std::map<std::string, Proc> procs_;  // std::map: references stay valid while others are added
+  std::set<std::string> used_;
+  std::set<pid_t> pids_;
+  std::atomic<bool> stop_sampler_{false};
+  std::thread sampler_;
 };
+
+/// The pid (low 16 bits) a data-sharing file name carries: its writer's GUID
+/// prefix is vendor(2) host(2) pid(2, little endian) ...; -1 if not one.
+inline long datasharing_pid16(const std::string& f) {
+  static const std::string prefix = "fast_datasharing_";
+  if (f.rfind(prefix, 0) != 0) return -1;
+  unsigned b[6] = {};
+  if (std::sscanf(f.c_str() + prefix.size(), "%2x.%2x.%2x.%2x.%2x.%2x", &b[0], &b[1], &b[2], &b[3], &b[4], &b[5]) != 6) {
+    return -1;
+  }
+  return static_cast<long>(b[4] | (b[5] << 8));
+}
 
 /// The five services of a rig, each with --rig and the same --set list.
 inline const std::vector<std::pair<std::string, std::string>>& services() {

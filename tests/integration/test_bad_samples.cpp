@@ -21,7 +21,7 @@ class BadSamples : public RigProcessTest {};
 TEST_F(BadSamples, IngestRejectsWithReason) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
   // Only ingest runs: its writer's other readers never come (1 s, then it goes on).
-  const std::vector<std::string> sets{"domain_id=156", "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
+  const std::vector<std::string> sets{domain(156), "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
   const RigConfig rig = load_rig(rig_file, sets);
   transport::Participant p(rig.participant("fake_plant"));
   transport::Writer<hil_idl::SensorFrame> frame_w(p, std::string(topic_name(Topic::sensor_frame)),
@@ -75,7 +75,7 @@ TEST_F(BadSamples, ControllersHoldWithReason) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
   // The controllers run without ingest and tuner: this process publishes the plant states
   // (fixed gains: the configured set is in force without a tuner).
-  const std::vector<std::string> sets{"domain_id=157", "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
+  const std::vector<std::string> sets{domain(157), "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
   const RigConfig rig = load_rig(rig_file, sets);
   transport::Participant p(rig.participant("fake_ingest"));
   transport::Writer<hil_idl::PlantState> state_w(p, std::string(topic_name(Topic::plant_state)),

@@ -21,9 +21,9 @@ class Lockstep : public RigProcessTest {
  protected:
   /// Runs the default rig with `sets` (plus the domain, one observer, a
   /// short duration) and compares with hil sim given `sim_sets`.
-  void run_and_compare(std::uint32_t domain, std::vector<std::string> scenario_sets) {
+  void run_and_compare(std::uint32_t domain_id, std::vector<std::string> scenario_sets) {
     const std::string rig_file = source_path("configs/rigs/default.yaml");
-    std::vector<std::string> sets{"domain_id=" + std::to_string(domain), "timing.observers=1",
+    std::vector<std::string> sets{this->domain(static_cast<int>(domain_id)), "timing.observers=1",
                                   "timing.status_period_s=0.2", "scenario.duration=1.5"};
     std::vector<std::string> sim_sets{"duration=1.5"};
     for (const auto& s : scenario_sets) {

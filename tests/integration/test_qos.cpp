@@ -62,9 +62,9 @@ AnyReader make_reader(Topic t, transport::Participant& p, const transport::QosCo
 
 TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{"domain_id=153", "mode=realtime", "timing.observers=1",
+  const std::vector<std::string> sets{domain(153), "mode=realtime", "timing.observers=1",
                                       "timing.status_period_s=0.2", "scenario.duration=2.5",
-                                      "scenario.sim.rate_hz=250", "qos.plant_state.deadline_s=0.03",
+                                      "scenario.sim.rate_hz=500", "qos.plant_state.deadline_s=0.03",
                                       "qos.force_demand.depth=4"};
   const RigConfig rig = load_rig(rig_file, sets);
   // The table as the processes see it.
@@ -75,7 +75,7 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
     EXPECT_EQ(q.durability, transport::Durability::volatile_) << topic_name(t);
     EXPECT_EQ(q.liveliness, transport::Liveliness::automatic) << topic_name(t);
     ASSERT_TRUE(q.deadline_s.has_value()) << topic_name(t);
-    EXPECT_DOUBLE_EQ(*q.deadline_s, 5.0 / 250.0) << topic_name(t);
+    EXPECT_DOUBLE_EQ(*q.deadline_s, 5.0 / 500.0) << topic_name(t);
   }
   EXPECT_DOUBLE_EQ(*rig.qos_of(Topic::plant_state).deadline_s, 0.03);
   EXPECT_EQ(rig.qos_of(Topic::force_demand).depth, 4);
@@ -98,6 +98,18 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   transport::QosConfig volatile_gains = rig.qos_of(Topic::gains);
   volatile_gains.durability = transport::Durability::volatile_;
   SupervisionProbe sup(rig, "qos_sup");
+  // The rig's one observer (timing.observers=1): it announces itself, the plant waits for it.
+  RunCollector collector(rig, {});
+  std::atomic<bool> stop_collector{false};
+  std::thread collecting([&] { collector.run(60s, [&] { return !stop_collector.load(); }); });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      if (t.joinable()) t.join();
+    }
+  } join{stop_collector, collecting};
 
   start_services(rig_file, sets);
   // Let the rig run, then join late on the gains.
@@ -118,6 +130,9 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   }
   expect_all_exit_cleanly(20000ms);
   for (auto& r : exact) r.drain();
+  stop_collector = true;
+  collecting.join();
+  EXPECT_TRUE(collector.announced());
 
   for (auto& r : exact) {
     const auto c = r.counters();
@@ -154,7 +169,7 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   const auto plant = sup.health("plant");
   ASSERT_TRUE(plant.has_value());
   EXPECT_GT(plant->cycle_count(), 0U);
-  std::cout << "[measured] plant compute per step (realtime, 250 Hz): p50 " << static_cast<double>(plant->compute_p50_ns()) / 1000.0
+  std::cout << "[measured] plant compute per step (realtime, 500 Hz): p50 " << static_cast<double>(plant->compute_p50_ns()) / 1000.0
             << " us, p99 " << static_cast<double>(plant->compute_p99_ns()) / 1000.0 << " us, max " << static_cast<double>(plant->compute_max_ns()) / 1000.0
             << " us (last status window)\n";
 }

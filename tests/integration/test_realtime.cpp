@@ -6,8 +6,9 @@
 // restarted, it joins the running rig, commands are fresh again and the
 // plant leaves the safe state.
 //
-// 250 Hz (4 ms period, deadline 5 periods = 20 ms) keeps these tests
-// meaningful on a loaded 2-core machine; the logic does not depend on the rate.
+// 500 Hz (2 ms period, deadline 5 periods = 10 ms) keeps these tests
+// meaningful on a loaded 2-core machine (the 4-hop loop's p99 is 1-2 ms
+// there); the logic does not depend on the rate.
 
 #include <gtest/gtest.h>
 
@@ -26,20 +27,20 @@ bool active_state(hil_idl::ProcessState s) {
 
 TEST_F(Realtime, InjectedDelayCountsDeadlineMissesAndSafeState) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{"domain_id=154",
+  const std::vector<std::string> sets{domain(154),
                                       "mode=realtime",
                                       "timing.observers=1",
                                       "timing.status_period_s=0.1",
                                       "scenario.duration=3",
-                                      "scenario.sim.rate_hz=250",
+                                      "scenario.sim.rate_hz=500",
                                       "safe_state.max_missed_commands=10",
                                       "safe_state.hold_s=0.2"};
   const RigConfig rig = load_rig(rig_file, sets);
   SupervisionProbe sup(rig, "rt_probe");
   RunCollector collector(rig, {});
-  // From the valve controller's 250th step on (1 s in), 60 ms before every command.
+  // From the valve controller's 500th step on (1 s in), 60 ms before every command.
   start_services(rig_file, sets,
-                 {{"valve_controller", {"--inject-delay-ms", "60", "--inject-delay-after-steps", "250"}}});
+                 {{"valve_controller", {"--inject-delay-ms", "60", "--inject-delay-after-steps", "500"}}});
   const auto t0 = std::chrono::steady_clock::now();
   collector.run(20s, [&] { return std::chrono::steady_clock::now() - t0 < 60s; });
   expect_all_exit_cleanly(20000ms);
@@ -57,18 +58,18 @@ TEST_F(Realtime, InjectedDelayCountsDeadlineMissesAndSafeState) {
   const auto last = sup.last_status("plant");
   ASSERT_TRUE(last.has_value());
   EXPECT_GT(last->deadline_missed, 0U);
-  std::cout << "[measured] injected 60 ms delay at 250 Hz: valve_command deadline misses offered " << offered
+  std::cout << "[measured] injected 60 ms delay at 500 Hz: valve_command deadline misses offered " << offered
             << ", requested (plant) " << requested << "; plant safe-state entries " << collector.safe_state_entries()
             << "\n";
 }
 
 TEST_F(Realtime, KilledControllerSafeStateThenRestartResumes) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{"domain_id=155",
+  const std::vector<std::string> sets{domain(155),
                                       "mode=realtime",
                                       "timing.status_period_s=0.1",
                                       "scenario.duration=10",
-                                      "scenario.sim.rate_hz=250",
+                                      "scenario.sim.rate_hz=500",
                                       "safe_state.max_missed_commands=10",
                                       "safe_state.hold_s=0.2",
                                       "safe_state.resume_after=3"};
@@ -80,7 +81,7 @@ TEST_F(Realtime, KilledControllerSafeStateThenRestartResumes) {
   ASSERT_TRUE(SupervisionProbe::eventually(
       [&] {
         const auto s = sup.last_status("plant");
-        return s && active_state(s->state) && s->frame_seq > 200;
+        return s && active_state(s->state) && s->frame_seq > 400;
       },
       30000ms));
   const auto t_kill = std::chrono::steady_clock::now();

@@ -170,27 +170,39 @@ inline std::set<std::string> shm_in_use() {
   return out;
 }
 
-/// The DDS port a Fast DDS shared-memory port file belongs to
-/// ("fastrtps_port57910", "..._el", "sem.fastrtps_port57910_mutex"), or -1.
-inline long shm_port_of(const std::string& name) {
-  const auto p = name.find("fastrtps_port");
-  if (p == std::string::npos) return -1;
-  std::size_t i = p + 13;
-  long port = 0;
-  bool any = false;
-  while (i < name.size() && name[i] >= '0' && name[i] <= '9') {
-    port = port * 10 + (name[i++] - '0');
-    any = true;
+/// The family of a Fast DDS file (as hil launch's sweep groups them):
+/// "sem.fastrtps_port7410_mutex", "fastrtps_port7410_el" -> "fastrtps_port7410".
+inline std::string shm_family(std::string f) {
+  if (f.rfind("sem.", 0) == 0) f = f.substr(4);
+  for (const std::string s : {"_mutex", "_el", "_sl"}) {
+    if (f.size() > s.size() && f.compare(f.size() - s.size(), s.size(), s) == 0) {
+      f.resize(f.size() - s.size());
+      break;
+    }
   }
-  return any ? port : -1;
+  return f;
+}
+
+/// The DDS port of a port family ("fastrtps_port57910"), or -1.
+inline long shm_port_of(const std::string& family) {
+  const std::string p = "fastrtps_port";
+  if (family.rfind(p, 0) != 0 || family.size() == p.size()) return -1;
+  long port = 0;
+  for (std::size_t i = p.size(); i < family.size(); ++i) {
+    if (family[i] < '0' || family[i] > '9') return -1;
+    port = port * 10 + (family[i] - '0');
+  }
+  return port;
 }
 
 /// Remembers the Fast DDS files in /dev/shm at construction; orphans()
-/// lists those created since that no live process uses (what a killed
-/// process leaves behind). Other tests (of other directories too) run in
-/// parallel: a port file of another domain is theirs and not counted, and a
-/// file must stay unused for a second to count (a clean shutdown elsewhere
-/// unmaps before it unlinks).
+/// lists those created since whose family no live process uses (what a
+/// killed process leaves behind). Other tests (of other directories too)
+/// run in parallel: a port of another domain is theirs and not counted, a
+/// family counts as alive while any member is mapped or open (a live port's
+/// semaphore file is mapped only while the port is opened or closed), and a
+/// file must stay an orphan for a second (a clean shutdown elsewhere unmaps
+/// before it unlinks).
 class ShmWatch {
  public:
   /// @param domains  the DDS domains of this test (their port files count)
@@ -211,8 +223,8 @@ class ShmWatch {
   }
 
  private:
-  bool ours(const std::string& n) const {
-    const long port = shm_port_of(n);
+  bool ours(const std::string& family) const {
+    const long port = shm_port_of(family);
     if (port < 0) return true;  // a segment or data-sharing pool: no domain in its name
     for (const int d : domains_) {
       if (port >= 7400 + 250L * d && port < 7400 + 250L * (d + 1)) return true;
@@ -222,13 +234,14 @@ class ShmWatch {
   std::vector<std::string> unused_new() const {
     std::vector<std::string> fresh;
     for (auto& n : hil::transport::fastdds_shm_files()) {
-      if (before_.count(n) == 0 && ours(n)) fresh.push_back(n);
+      if (before_.count(n) == 0 && ours(shm_family(n))) fresh.push_back(n);
     }
     if (fresh.empty()) return {};
-    const auto busy = shm_in_use();
+    std::set<std::string> busy;
+    for (const auto& n : shm_in_use()) busy.insert(shm_family(n));
     std::vector<std::string> out;
     for (auto& n : fresh) {
-      if (busy.count(n) == 0 && fs::exists("/dev/shm/" + n)) out.push_back(n);
+      if (busy.count(shm_family(n)) == 0 && fs::exists("/dev/shm/" + n)) out.push_back(n);
     }
     return out;
   }

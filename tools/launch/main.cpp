@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
                rig.source, hil::rig::to_string(rig.mode), rig.scenario.name, rig.step_count(),
                rig.scenario.sim.rate_hz, rig.domain_id, specs.size());
 
-  hil::launch::ShmSweep shm;
+  hil::launch::ShmSweep shm(rig.domain_id);
   Supervisor sup(specs);
   enum class Phase { running, finishing, stopping };
   Phase phase = Phase::running;
@@ -416,7 +416,7 @@ int main(int argc, char** argv) {
   const std::uint64_t collector_safe = observer.safe_state_entries();
   observer_storage.reset();  // the launcher's participant: its /dev/shm files go with it
   const std::vector<std::string> removed = shm.sweep();
-  const std::vector<std::string> left = shm.new_since_snapshot();
+  const std::vector<std::string> left = shm.left_by_children();
 
   const bool complete = !collect || counts.rows == rig.step_count();
   if (collect && !complete && !interrupted && failures.empty()) {
@@ -523,7 +523,12 @@ int main(int argc, char** argv) {
     out << "/dev/shm: nothing left behind\n";
   } else {
     if (!removed.empty()) out << "/dev/shm: removed " << removed.size() << " Fast DDS files of killed processes\n";
-    if (!left.empty()) out << "/dev/shm: " << left.size() << " new Fast DDS files still in use by live processes (not ours)\n";
+    if (!left.empty()) {
+      out << "/dev/shm: " << left.size()
+          << " Fast DDS files the rig's processes used are still there, in use by another live process:";
+      for (const auto& n : left) out << " " << n;
+      out << "\n";
+    }
   }
   int rc = 0;
   std::string result = "ok";

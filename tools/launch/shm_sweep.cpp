@@ -38,7 +38,37 @@ void scan_process(const std::string& proc_dir, const std::string& prefix, std::s
 
 }  // namespace
 
-ShmSweep::ShmSweep(std::string dir) : dir_(std::move(dir)) {
+std::string ShmSweep::family_of(const std::string& name) {
+  std::string f = name;
+  if (f.rfind("sem.", 0) == 0) f = f.substr(4);
+  for (const char* suffix : {"_mutex", "_el", "_sl"}) {
+    const std::string s(suffix);
+    if (f.size() > s.size() && f.compare(f.size() - s.size(), s.size(), s) == 0) {
+      f.resize(f.size() - s.size());
+      break;
+    }
+  }
+  return f;
+}
+
+long ShmSweep::port_of_family(const std::string& family) {
+  static const std::string kPrefix = "fastrtps_port";
+  if (family.rfind(kPrefix, 0) != 0 || family.size() == kPrefix.size()) return -1;
+  long port = 0;
+  for (std::size_t i = kPrefix.size(); i < family.size(); ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(family[i]))) return -1;
+    port = port * 10 + (family[i] - '0');
+  }
+  return port;
+}
+
+bool ShmSweep::in_domain(const std::string& family) const {
+  const long port = port_of_family(family);
+  const long base = 7400 + 250L * static_cast<long>(domain_);
+  return port >= base && port < base + 250;
+}
+
+ShmSweep::ShmSweep(std::uint32_t domain, std::string dir) : domain_(domain), dir_(std::move(dir)) {
   for (auto& n : transport::fastdds_shm_files(dir_)) snapshot_.insert(std::move(n));
 }
 
@@ -77,18 +107,37 @@ std::vector<std::string> ShmSweep::new_since_snapshot() const {
   return out;
 }
 
+std::vector<std::string> ShmSweep::left_by_children() const {
+  std::set<std::string> families;
+  for (const auto& n : noted_) families.insert(family_of(n));
+  std::vector<std::string> out;
+  for (auto& n : current()) {
+    if (families.count(family_of(n)) != 0) out.push_back(n);
+  }
+  return out;
+}
+
 std::vector<std::string> ShmSweep::sweep() {
   // List first, then look for users: a file created after the listing is
-  // not a candidate; one listed is held open by its creator from birth.
-  std::set<std::string> candidates;
-  for (auto& n : current()) {
-    if (snapshot_.count(n) == 0 || noted_.count(n) != 0) candidates.insert(n);
+  // not a candidate; one listed is held open or mapped by its creator from
+  // birth (a family's segment or _el lock).
+  const std::vector<std::string> now = current();
+  std::set<std::string> noted_families;
+  for (const auto& n : noted_) noted_families.insert(family_of(n));
+  std::set<std::string> candidates;  // families
+  for (const auto& n : now) {
+    const std::string f = family_of(n);
+    const bool is_port = port_of_family(f) >= 0;
+    const bool fresh = snapshot_.count(n) == 0;
+    if (noted_families.count(f) != 0 || (fresh && (is_port ? in_domain(f) : true))) candidates.insert(f);
   }
   if (candidates.empty()) return {};
-  const std::set<std::string> busy = in_use(dir_);
+  std::set<std::string> busy;
+  for (const auto& n : in_use(dir_)) busy.insert(family_of(n));
   std::vector<std::string> removed;
-  for (const auto& n : candidates) {
-    if (busy.count(n) != 0) continue;
+  for (const auto& n : now) {
+    const std::string f = family_of(n);
+    if (candidates.count(f) == 0 || busy.count(f) != 0) continue;
     std::error_code ec;
     if (fs::remove(fs::path(dir_) / n, ec)) removed.push_back(n);
   }

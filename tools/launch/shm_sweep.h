@@ -8,15 +8,27 @@
 ///  2. while children run, note the files each has mapped or open
 ///     (/proc/<pid>/maps and /proc/<pid>/fd);
 ///  3. after every child is gone (and the launcher's own participants are
-///     deleted), remove every file that is new since the snapshot or was
-///     used by a child, and that no other live process on the host maps or
-///     holds open (so another rig running in parallel keeps its files; the
-///     launcher itself still maps the segments of the children it talked
-///     to, Fast DDS unmaps them only at exit, so its own maps do not count).
+///     deleted), remove the files of every *family* (below) that a child
+///     used, or that is new since the snapshot and belongs to this rig's
+///     domain, and that no other live process on the host maps or holds open.
+///
+/// A family is what Fast DDS keeps for one segment or port, and goes as a
+/// whole or not at all: `fastrtps_<x>`, `fastrtps_<x>_el` (held open and
+/// flock()ed by its owner), `fastrtps_<x>_sl`, `sem.fastrtps_<x>_mutex`
+/// (a named semaphore, mapped only while a port is being opened or closed:
+/// removing it under a live port breaks the port's mutual exclusion and
+/// makes Fast DDS re-create the port, so a live reader silently stops
+/// receiving). A family with a member in use is alive. Port families
+/// (`fastrtps_port<N>`) are attributed to a domain by their port number
+/// (7400 + 250 x domain ...), so another rig's ports, in use or not, are
+/// never touched. The launcher itself still maps the segments of the
+/// children it talked to (Fast DDS unmaps them only at exit): its own maps
+/// do not count.
 /// Not real-time.
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -25,7 +37,13 @@ namespace hil::launch {
 
 class ShmSweep {
  public:
-  explicit ShmSweep(std::string dir = "/dev/shm");
+  /// @param domain  the rig's DDS domain (its port files are this sweep's)
+  explicit ShmSweep(std::uint32_t domain, std::string dir = "/dev/shm");
+
+  /// The family of a Fast DDS file name ("sem.fastrtps_port7410_mutex" -> "fastrtps_port7410").
+  static std::string family_of(const std::string& name);
+  /// The DDS port of a port family ("fastrtps_port7410" -> 7410), or -1.
+  static long port_of_family(const std::string& family);
 
   /// Step 2 for one process.
   void note_process(pid_t pid);
@@ -37,6 +55,8 @@ class ShmSweep {
   std::vector<std::string> current() const;
   /// New Fast DDS names since the snapshot.
   std::vector<std::string> new_since_snapshot() const;
+  /// Files of the families the children used that are still there.
+  std::vector<std::string> left_by_children() const;
 
   /// Fast DDS files in `dir` that some other process on the host maps or holds open.
   static std::set<std::string> in_use(const std::string& dir = "/dev/shm");
@@ -44,6 +64,9 @@ class ShmSweep {
   static std::set<std::string> used_by(pid_t pid, const std::string& dir = "/dev/shm");
 
  private:
+  bool in_domain(const std::string& family) const;
+
+  std::uint32_t domain_;
   std::string dir_;
   std::set<std::string> snapshot_;
   std::set<std::string> noted_;

@@ -108,6 +108,13 @@ void Supervisor::start(std::size_t i) {
     for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGCHLD, SIGHUP, SIGQUIT}) ::signal(s, SIG_DFL);
     ::dup2(out[1], STDOUT_FILENO);
     ::dup2(err[1], STDERR_FILENO);
+    // Nothing else of the launcher: Fast DDS opens its /dev/shm lock files
+    // (fastrtps_port*_el) without O_CLOEXEC and flock()s them; a child that
+    // inherited one would hold the launcher's port "alive", so Fast DDS
+    // would not remove the port's files when the launcher's participant goes.
+    if (::close_range(3, ~0U, 0) != 0) {
+      for (int fd = 3; fd < 4096; ++fd) ::close(fd);
+    }
     ::execv(argv[0], argv.data());
     const int e = errno;
     (void)!::write(STDERR_FILENO, exec_fail.data(), exec_fail.size());

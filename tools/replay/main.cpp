@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   std::uint64_t max_frames = 0;
   double ready_timeout_s = 30.0, output_timeout_s = 5.0;
   bool no_shutdown = false;
+  int rt_priority = 0;
 
   cli.add_option("file", file, "session file")->required();
   cli.add_option("--rig", rig_path, "rig file: domain, transport and QoS (else --domain)");
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--step", step, "single-step: start paused, one message per Enter on stdin");
   cli.add_option("--wait-readers", wait_readers, "before starting, wait for N readers on every topic");
   cli.add_option("--wait-readers-s", wait_readers_s, "... at most this long [s]");
+  cli.add_option("--rt-priority", rt_priority, "run the publishing thread SCHED_FIFO at this priority (1..99)");
   cli.add_option("--stats-json", stats_json, "write the replay's timing statistics here");
   cli.add_option("--compare", compare, "regression comparison against a live controller: force | valve | custom");
   cli.add_option("--target", target, "compare: process name of the controller under test (default: its role)");
@@ -191,6 +193,7 @@ int main(int argc, char** argv) {
     o.topics = topics;
     o.remap = parse_remaps(remaps);
     o.start_paused = paused || step;
+    o.realtime_priority = rt_priority;
     if (rig) {
       for (const auto& t : hil::rig::kTopics) o.qos[std::string(t.name)] = rig->qos_of(t.topic);
     }

@@ -555,8 +555,12 @@ void Monitor::Impl::on_participant_discovery(dds::DomainParticipant*, rtps::Part
       break;
   }
   if (pi.status != "alive") {
+    // Its endpoints go (a writer lost before keeps its count, not its row).
     for (auto& [g, e] : endpoints) {
-      if (prefix_of(g) == p) e.removed = true;
+      if (prefix_of(g) == p) {
+        e.removed = true;
+        e.lost = false;
+      }
     }
   }
 }
@@ -987,12 +991,12 @@ Json Monitor::Impl::build(double window_s) {
       for (const auto& tc : h.deadline_missed_offered()) {
         const std::string t = tc.topic().to_string();
         const auto b = p->base_offered.count(t) ? p->base_offered.at(t) : 0;
-        off += tc.count() >= b ? tc.count() - b : 0;
+        off += tc.count() >= b ? tc.count() - b : tc.count();  // smaller: a restarted process
       }
       for (const auto& tc : h.deadline_missed_requested()) {
         const std::string t = tc.topic().to_string();
         const auto b = p->base_requested.count(t) ? p->base_requested.at(t) : 0;
-        req += tc.count() >= b ? tc.count() - b : 0;
+        req += tc.count() >= b ? tc.count() - b : tc.count();
       }
       dm["offered"] = off;
       dm["requested"] = req;

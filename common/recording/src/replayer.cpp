@@ -1,5 +1,8 @@
 #include "hil/recording/replayer.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
 #include <time.h>
 
 #include <algorithm>
@@ -215,6 +218,17 @@ ReplayStats Replayer::run(ReplayControl& control, const std::function<void(std::
   if (options_.start_paused) control.pause();
 
   Prefetcher pre(session_, range, out_of_topic_, options_.prefetch, options_.loops);
+  // Real-time scheduling of this (the publishing) thread, restored at the end.
+  int old_policy = 0;
+  sched_param old_param{};
+  pthread_getschedparam(pthread_self(), &old_policy, &old_param);
+  if (options_.realtime_priority > 0) {
+    sched_param p{};
+    p.sched_priority = std::min(options_.realtime_priority, 99);
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+    st.realtime = rc == 0;
+    if (rc != 0) spdlog::warn("replay: SCHED_FIFO {} refused ({}); normal scheduling", p.sched_priority, rc);
+  }
   std::vector<std::int64_t> late, interval_err;
   const std::int64_t spin_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(options_.spin).count();
   const std::int64_t wall_start = now_ns();
@@ -312,6 +326,7 @@ ReplayStats Replayer::run(ReplayControl& control, const std::function<void(std::
     if (on_message) on_message(index, outs_[item.out].name);
     ++index;
   }
+  if (st.realtime) pthread_setschedparam(pthread_self(), old_policy, &old_param);
   st.wall_s = static_cast<double>(now_ns() - wall_start) * 1e-9;
   st.late_p50_ns = percentile(late, 0.50);
   st.late_p99_ns = percentile(late, 0.99);

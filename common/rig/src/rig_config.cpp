@@ -1,5 +1,6 @@
 #include "hil/rig/rig_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -60,6 +61,7 @@ void read_timing(const config::Section& s, TimingConfig& t) {
   t.gains_timeout_s = s.get_double("gains_timeout_s", t.gains_timeout_s);
   t.lease_s = s.get_double("lease_s", t.lease_s);
   t.depth = s.get_int("depth", t.depth);
+  t.observer_depth = s.get_int("observer_depth", t.observer_depth);
   t.status_period_s = s.get_double("status_period_s", t.status_period_s);
   t.wait_for = read_string_list(s, "wait_for", t.wait_for);
 }
@@ -201,6 +203,8 @@ Problems TimingConfig::validate(const std::string& k) const {
   require(p, std::isfinite(lease_s) && lease_s >= 0.01 && lease_s < 1e6, k + ".lease_s", lease_s,
           "must be in [0.01, 1e6) s");
   require(p, depth >= 1 && depth <= 100000, k + ".depth", depth, "must be in [1, 100000]");
+  require(p, observer_depth >= 1 && observer_depth <= 100000, k + ".observer_depth", observer_depth,
+          "must be in [1, 100000]");
   require(p, std::isfinite(status_period_s) && status_period_s >= 0.01, k + ".status_period_s", status_period_s,
           "must be >= 0.01 s");
   for (std::size_t i = 0; i < wait_for.size(); ++i) {
@@ -253,6 +257,7 @@ QosDefaults RigConfig::qos_defaults() const {
   d.deadline_periods = realtime.deadline_periods;
   d.lease_s = timing.lease_s;
   d.depth = timing.depth;
+  if (mode == TimingMode::lockstep && timing.observers > 0) d.depth = std::max(timing.depth, timing.observer_depth);
   return d;
 }
 

@@ -43,6 +43,8 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
   gains_r_ = make_reader<Topic::gains>(*participant_, rig_, d);
   status_r_ = std::make_unique<transport::Reader<hil_idl::RigStatus>>(
       *participant_, std::string(topic_name(Topic::rig_status)), observer_qos(rig_.qos_of(Topic::rig_status), 256));
+  status_w_ = std::make_unique<transport::Writer<hil_idl::RigStatus>>(
+      *participant_, std::string(topic_name(Topic::rig_status)), rig_.qos_of(Topic::rig_status));
   waiter_ = std::make_unique<transport::Waiter>();
   waiter_->add(*frame_r_);
   waiter_->add(*truth_r_);
@@ -55,7 +57,14 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
 }
 
 RunCollector::~RunCollector() {
+  if (announced_) {
+    try {
+      announce(hil_idl::PROCESS_STOPPED, "observer done");
+    } catch (...) {
+    }
+  }
   waiter_.reset();
+  status_w_.reset();
   frame_r_.reset();
   truth_r_.reset();
   road_r_.reset();
@@ -73,10 +82,29 @@ bool RunCollector::wait_matched(std::chrono::nanoseconds timeout) {
     return std::max<std::chrono::nanoseconds>(std::chrono::nanoseconds(0),
                                               deadline - std::chrono::steady_clock::now());
   };
-  return frame_r_->wait_for_matched(1, left()) && truth_r_->wait_for_matched(1, left()) &&
-         road_r_->wait_for_matched(1, left()) && state_r_->wait_for_matched(1, left()) &&
-         demand_r_->wait_for_matched(1, left()) && command_r_->wait_for_matched(1, left()) &&
-         gains_r_->wait_for_matched(1, left());
+  const bool ok = frame_r_->wait_for_matched(1, left()) && truth_r_->wait_for_matched(1, left()) &&
+                  road_r_->wait_for_matched(1, left()) && state_r_->wait_for_matched(1, left()) &&
+                  demand_r_->wait_for_matched(1, left()) && command_r_->wait_for_matched(1, left()) &&
+                  gains_r_->wait_for_matched(1, left());
+  if (ok && !announced_) announce(hil_idl::PROCESS_RUNNING, "observer ready");
+  return ok;
+}
+
+bool RunCollector::readers_matched() const noexcept {
+  return frame_r_->matched_writers() >= 1 && truth_r_->matched_writers() >= 1 && road_r_->matched_writers() >= 1 &&
+         state_r_->matched_writers() >= 1 && demand_r_->matched_writers() >= 1 &&
+         command_r_->matched_writers() >= 1 && gains_r_->matched_writers() >= 1;
+}
+
+void RunCollector::announce(hil_idl::ProcessState state, const char* detail) {
+  hil_idl::RigStatus s;
+  s.process(options_.name);
+  s.state(state);
+  s.detail(detail);
+  s.cycle_count(counts_.rows);
+  s.stamp().frame_seq(next_);
+  status_w_->write(s);
+  announced_ = true;
 }
 
 template <class Sig>
@@ -209,6 +237,7 @@ std::size_t RunCollector::drain() {
 
 std::size_t RunCollector::poll(std::chrono::nanoseconds timeout) {
   if (finished_) return 0;
+  if (!announced_ && readers_matched()) announce(hil_idl::PROCESS_RUNNING, "observer ready");
   if (!take_all()) {
     waiter_->wait(timeout);
     take_all();

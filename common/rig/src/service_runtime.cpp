@@ -176,23 +176,31 @@ bool ServiceRuntime::wait_for_peers_ready() {
   if (peer_status_reader_ == nullptr) return true;
   std::set<std::string> missing(rig_.timing.wait_for.begin(), rig_.timing.wait_for.end());
   missing.erase(name_);
+  std::set<std::string> observers;
+  const std::size_t want_observers = static_cast<std::size_t>(std::max(0, rig_.timing.observers));
   const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
   hil_idl::RigStatus s;
   transport::SampleMeta meta;
-  while (!missing.empty() && running() && std::chrono::steady_clock::now() < deadline) {
+  auto done = [&] { return missing.empty() && observers.size() >= want_observers; };
+  while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
     if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
       const std::string who = s.process().to_string();
       if (s.state() == hil_idl::PROCESS_RUNNING || s.state() == hil_idl::PROCESS_DEGRADED) {
         if (missing.erase(who) > 0) spdlog::info("peer '{}' ready", who);
+        if (s.detail().to_string().rfind(std::string(kObserverDetailPrefix), 0) == 0 && observers.insert(who).second) {
+          spdlog::info("observer '{}' ready", who);
+        }
       }
     }
     housekeeping();
   }
-  if (missing.empty()) return true;
+  if (done()) return true;
   std::string list;
   for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
   if (running()) {
-    spdlog::error("not ready after {} s: {} (timing.wait_for in {})", rig_.timing.match_timeout_s, list, rig_.source);
+    spdlog::error("not ready after {} s: {}{}{} of {} observer(s) (timing.wait_for, timing.observers in {})",
+                  rig_.timing.match_timeout_s, list, list.empty() ? "" : "; ", observers.size(), want_observers,
+                  rig_.source);
   }
   return false;
 }

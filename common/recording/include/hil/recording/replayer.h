@@ -47,6 +47,9 @@ struct ReplayOptions {
   bool start_paused = false;
   std::chrono::microseconds spin{300};        ///< busy-wait before each due time
   std::size_t prefetch = 16384;               ///< messages read ahead
+  /// 1..99: run the publishing thread SCHED_FIFO at this priority during run()
+  /// (needs CAP_SYS_NICE / an rtprio limit; refused: a warning, normal scheduling); 0: no change.
+  int realtime_priority = 0;
 };
 
 /// Thread-safe control of a running replay.
@@ -77,6 +80,7 @@ struct ReplayStats {
   std::int64_t late_p50_ns = 0, late_p99_ns = 0, late_max_ns = 0;
   /// |published interval - recorded interval / rate| between consecutive messages [ns].
   std::int64_t interval_err_p50_ns = 0, interval_err_p99_ns = 0, interval_err_max_ns = 0;
+  bool realtime = false;           ///< the publishing thread ran SCHED_FIFO
 };
 
 class Replayer {

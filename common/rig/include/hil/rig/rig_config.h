@@ -20,12 +20,14 @@
 ///       discovery_servers: [10.0.0.1:11811]
 ///       properties: {dds.sec.auth.plugin: builtin.PKI-DH, ...}   # DDS Security etc.
 ///     timing:
-///       observers: 0           # passive readers (hil launch --out, recorder) every writer waits for
+///       observers: 0           # passive readers (hil launch --out, recorder): every writer waits for them,
+///                              # and the plant for as many RigStatus RUNNING "observer ..." (RunCollector sends one)
 ///       match_timeout_s: 30    # start: how long a process waits for its peers
 ///       command_timeout_s: 1.0 # lockstep: the plant's wait for command k (a timeout is a miss)
 ///       gains_timeout_s: 0.5   # lockstep, type1/type2: a controller's wait for the gains of k-1
 ///       lease_s: 2.0           # liveliness lease of every topic
 ///       depth: 8               # KEEP_LAST depth of the data topics
+///       observer_depth: 1024   # lockstep with observers > 0: the data topics' depth (a lagging observer loses nothing)
 ///       status_period_s: 0.5   # RigStatus + Health period
 ///       wait_for: [ingest, force_controller, valve_controller, tuner]  # the plant starts when these are ready
 ///     qos:                     # per topic, on top of the defaults of topics.h (only the keys given change)
@@ -70,6 +72,11 @@ struct TimingConfig {
   double gains_timeout_s = 0.5;
   double lease_s = 2.0;
   std::int32_t depth = 8;
+  /// Lockstep with observers: the data topics' KEEP_LAST depth (at least
+  /// `depth`), so a lagging observer's lost samples are repaired from the
+  /// writer's history. One sample per topic is in flight in lockstep, so
+  /// the loop itself does not notice.
+  std::int32_t observer_depth = 1024;
   double status_period_s = 0.5;
   std::vector<std::string> wait_for{"ingest", "force_controller", "valve_controller", "tuner"};
 

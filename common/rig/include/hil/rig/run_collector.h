@@ -26,10 +26,14 @@
 ///
 /// The collector reads every data topic with observer_qos() (deep history,
 /// no data sharing), so it loses nothing while its DDS receive thread keeps
-/// up. Each writer of the rig waits for `timing.observers` readers before
-/// its process declares itself ready: run the rig with
-/// `--set timing.observers=1` (hil launch --out does) and create the
-/// collector before the plant starts, and it sees frame 0.
+/// up. Start handshake: each writer of the rig waits for `timing.observers`
+/// readers before its process declares itself ready (the writer side of the
+/// match), and once every reader of the collector has matched its writer
+/// (the reader side), poll() publishes RigStatus RUNNING "observer ready"
+/// under its name; the plant waits for `timing.observers` of those. Run the
+/// rig with `--set timing.observers=1` (hil launch --out does) and the
+/// collector sees frame 0 (lockstep then also deepens the writers' history to
+/// timing.observer_depth, so a collector that lags loses nothing).
 ///
 /// Threading: one thread calls poll()/run()/finish(); interrupt() may be
 /// called from any thread. Not real-time (allocates per frame).
@@ -84,8 +88,11 @@ class RunCollector {
   RunCollector(const RunCollector&) = delete;
   RunCollector& operator=(const RunCollector&) = delete;
 
-  /// Waits until every reader has matched its writer. @return false on timeout
+  /// Waits until every reader has matched its writer, then announces the
+  /// collector (as poll() would). @return false on timeout
   bool wait_matched(std::chrono::nanoseconds timeout);
+  /// The "observer ready" RigStatus went out.
+  bool announced() const noexcept { return announced_; }
 
   /// Waits up to `timeout` for data, takes everything available and hands
   /// complete rows on. @return rows handed on by this call
@@ -129,6 +136,8 @@ class RunCollector {
   void emit(std::uint64_t k, const Partial& p);
   std::size_t drain();
   bool take_all();
+  bool readers_matched() const noexcept;
+  void announce(hil_idl::ProcessState state, const char* detail);
 
   RigConfig rig_;
   RowSink sink_;
@@ -146,6 +155,7 @@ class RunCollector {
   std::unique_ptr<transport::Reader<hil_idl::ValveCommand>> command_r_;
   std::unique_ptr<transport::Reader<hil_idl::Gains>> gains_r_;
   std::unique_ptr<transport::Reader<hil_idl::RigStatus>> status_r_;
+  std::unique_ptr<transport::Writer<hil_idl::RigStatus>> status_w_;
   std::unique_ptr<transport::Waiter> waiter_;
 
   std::map<std::uint64_t, Partial> partial_;
@@ -160,6 +170,7 @@ class RunCollector {
   std::uint64_t safe_entries_ = 0;
   bool plant_finished_ = false;
   bool finished_ = false;
+  bool announced_ = false;
   CollectorCounts counts_;
 };
 

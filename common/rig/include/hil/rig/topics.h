@@ -19,11 +19,14 @@
 ///
 /// Observers (RunCollector, a recorder) read every data topic; the rig's
 /// `timing.observers` says how many every writer waits for before it
-/// declares itself ready, so no frame is lost at the start.
+/// declares itself ready, and how many RigStatus RUNNING "observer ..." the
+/// plant waits for (an observer publishes it once its readers have matched:
+/// the reader side of the match), so no frame is lost at the start.
 ///
 /// Default QoS (the table of defaults documented in configs/rigs/default.yaml):
 ///  - data topics (sensor_frame .. valve_command): RELIABLE, KEEP_LAST
-///    `timing.depth` (8), VOLATILE, liveliness AUTOMATIC with lease
+///    `timing.depth` (8; lockstep with observers: `timing.observer_depth`,
+///    1024), VOLATILE, liveliness AUTOMATIC with lease
 ///    `timing.lease_s`, and in real-time mode a deadline of
 ///    `realtime.deadline_periods` x the control period (none in lockstep,
 ///    where the rig runs as fast as its slowest process).
@@ -94,6 +97,10 @@ constexpr std::string_view topic_name(Topic t) noexcept { return info(t).name; }
 constexpr std::string_view topic_key(Topic t) noexcept { return info(t).key; }
 /// The topic of a `qos:` key, or nullopt.
 std::optional<Topic> topic_from_key(std::string_view key) noexcept;
+
+/// An observer's RigStatus detail starts with this ("observer ready"): the
+/// plant counts such RUNNING statuses against timing.observers.
+inline constexpr std::string_view kObserverDetailPrefix = "observer";
 
 /// Default role name ("plant", "ingest", "force_controller", ...).
 std::string_view role_name(Role r) noexcept;
