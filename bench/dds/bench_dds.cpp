@@ -19,11 +19,16 @@
 //   --hil_duration_s=S   seconds per benchmark (default 5; iterations = S x rate)
 //   --hil_rate_hz=R      origin rate (default 1000)
 //   --hil_domain=D       DDS domain (default 231)
+//   --hil_fifo_priority=P  SCHED_FIFO priority of the ring's cyclic threads, as
+//                        the rig's realtime.sched_fifo_priority (default 0: none;
+//                        listener mode: only the origin's, DDS's threads stay normal)
 // Internal: --hil_forwarder=<i> --hil_hops=N --hil_wakeup=W (DDS ring member),
 //           --hil_pipe_member (pipe ring member).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -68,6 +73,17 @@ using Clock = std::chrono::steady_clock;
 double g_duration_s = 5.0;
 double g_rate_hz = 1000.0;
 int g_domain = 231;
+int g_fifo_priority = 0;  // SCHED_FIFO for the ring's cyclic threads (0: normal scheduling)
+
+/// SCHED_FIFO for the calling thread, as the rig's services do for theirs.
+void enter_fifo() {
+  if (g_fifo_priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = g_fifo_priority;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+    std::fprintf(stderr, "bench_dds: SCHED_FIFO %d refused (running on normal scheduling)\n", g_fifo_priority);
+  }
+}
 std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -242,9 +258,20 @@ pid_t spawn(const std::vector<std::string>& args, int in_fd = -1, int out_fd = -
   return pid;
 }
 
+/// SIGTERM, then SIGKILL for any that is still there after 5 s.
 void stop_children(const std::vector<pid_t>& pids) {
   for (pid_t p : pids) kill(p, SIGTERM);
-  for (pid_t p : pids) waitpid(p, nullptr, 0);
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  for (pid_t p : pids) {
+    while (waitpid(p, nullptr, WNOHANG) == 0) {
+      if (Clock::now() > until) {
+        kill(p, SIGKILL);
+        waitpid(p, nullptr, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
 }
 
 void report(benchmark::State& state, std::vector<std::int64_t>& rtt, std::uint64_t timeouts) {
@@ -268,7 +295,8 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
   for (int i = 1; i < hops; ++i) {
     children.push_back(spawn({self_exe(), "--hil_forwarder=" + std::to_string(i), "--hil_hops=" + std::to_string(hops),
                               "--hil_wakeup=" + std::string(listener_mode ? "listener" : "waitset"),
-                              "--hil_domain=" + std::to_string(g_domain)}));
+                              "--hil_domain=" + std::to_string(g_domain),
+                              "--hil_fifo_priority=" + std::to_string(g_fifo_priority)}));
   }
   std::vector<std::int64_t> rtt;
   std::uint64_t timeouts = 0;
@@ -286,6 +314,7 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
     for (int w = 0; w < 100; ++w) origin.round_trip(++k, listener_mode);
     const auto period_ns = static_cast<std::int64_t>(1e9 / g_rate_hz);
     rtt.reserve(static_cast<std::size_t>(state.max_iterations));
+    enter_fifo();
     std::int64_t tick = now_ns() + period_ns;
     for (auto _ : state) {
       sleep_until_ns(tick);
@@ -301,6 +330,8 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
       const std::int64_t now = now_ns();
       if (tick < now) tick = now + period_ns;  // fell behind: no burst to catch up
     }
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   }
   stop_children(children);
   report(state, rtt, timeouts);
@@ -312,6 +343,7 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
   if (listener_mode) {
     while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   } else {
+    enter_fifo();
     node.forward_loop();
   }
   return 0;
@@ -321,11 +353,14 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
 
 int pipe_member() {
   std::uint64_t v = 0;
-  for (;;) {
+  while (!g_stop.load()) {
+    pollfd pf{STDIN_FILENO, POLLIN, 0};
+    if (poll(&pf, 1, 100) != 1) continue;  // also wakes up for the stop flag
     const ssize_t n = read(STDIN_FILENO, &v, sizeof v);
     if (n != sizeof v) return 0;
     if (write(STDOUT_FILENO, &v, sizeof v) != sizeof v) return 0;
   }
+  return 0;
 }
 
 void BM_PipeRing(benchmark::State& state, int hops) {
@@ -420,6 +455,7 @@ int main(int argc, char** argv) {
   if (take_flag(argc, argv, "--hil_domain", v)) g_domain = std::stoi(v);
   if (take_flag(argc, argv, "--hil_duration_s", v)) g_duration_s = std::stod(v);
   if (take_flag(argc, argv, "--hil_rate_hz", v)) g_rate_hz = std::stod(v);
+  if (take_flag(argc, argv, "--hil_fifo_priority", v)) g_fifo_priority = std::stoi(v);
   if (take_flag(argc, argv, "--hil_pipe_member", v)) return pipe_member();
   if (take_flag(argc, argv, "--hil_forwarder", v)) {
     const int index = std::stoi(v);
@@ -439,6 +475,7 @@ int main(int argc, char** argv) {
       std::printf(
           "bench_dds: raw Fast DDS ring (the rig loop's hops) and pipe ring baselines, 1 kHz round trips\n"
           "  --hil_duration_s=S (default 5) --hil_rate_hz=R (default 1000) --hil_domain=D (default 231)\n"
+          "  --hil_fifo_priority=P (SCHED_FIFO of the cyclic threads, default 0)\n"
           "  and Google Benchmark's flags (--benchmark_filter, --benchmark_format=json, --benchmark_out=F ...):\n\n");
       break;
     }

@@ -60,6 +60,16 @@ class RigProcessTest : public ::testing::Test {
     domain_ = d;
     return "domain_id=" + std::to_string(d);
   }
+  /// Overrides that keep a rig on this host: UDP on 127.0.0.1 only, unicast
+  /// discovery to 127.0.0.1 (plus shared memory with transport=default).
+  static std::vector<std::string> loopback(const std::string& transport = "default") {
+    return {"transport.transport=" + transport, "transport.interfaces=[127.0.0.1]",
+            "transport.initial_peers=[127.0.0.1]"};
+  }
+  static std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }
 
   /// A shared-memory port file (or its mutex) of this test's DDS domain: Fast
   /// DDS derives ports from the domain id (7400 + 250 * domain + ...). After

@@ -249,7 +249,24 @@ class Children {
     return out;
   }
 
+  /// SIGTERM to every child still running (a clean stop: no /dev/shm
+  /// leftovers), up to 3 s, then SIGKILL to the process group of any left.
   void kill_all() {
+    std::vector<std::string> alive;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& [name, p] : procs_) {
+        if (!p.exited) {
+          ::kill(p.pid, SIGTERM);
+          alive.push_back(name);
+        }
+      }
+    }
+    const auto end = std::chrono::steady_clock::now() + 3s;
+    for (const auto& name : alive) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+      wait(name, std::max(left, std::chrono::milliseconds(0)));
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [name, p] : procs_) {
       if (p.exited) continue;

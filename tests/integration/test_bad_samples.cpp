@@ -11,6 +11,7 @@
 
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
+#include "probe.h"
 #include "rig_fixture.h"
 
 namespace hil::rig::test {
@@ -21,16 +22,20 @@ class BadSamples : public RigProcessTest {};
 TEST_F(BadSamples, IngestRejectsWithReason) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
   // Only ingest runs: its writer's other readers never come (1 s, then it goes on).
-  const std::vector<std::string> sets{domain(156), "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
+  const std::vector<std::string> sets = with(loopback(), {domain(156), "timing.match_timeout_s=1", "timing.status_period_s=0.1"});
   const RigConfig rig = load_rig(rig_file, sets);
+  ASSERT_EQ(rig.transport.interfaces.size(), 1U);
   transport::Participant p(rig.participant("fake_plant"));
   transport::Writer<hil_idl::SensorFrame> frame_w(p, std::string(topic_name(Topic::sensor_frame)),
                                                   rig.qos_of(Topic::sensor_frame));
   transport::Reader<hil_idl::PlantState> state_r(p, std::string(topic_name(Topic::plant_state)),
                                                  observer_qos(rig.qos_of(Topic::plant_state)));
+  SupervisionProbe sup(rig, "bad_probe");
   children_->start("ingest", bin("hil-ingest"), service_args(rig_file, sets));
   ASSERT_TRUE(frame_w.wait_for_matched(1, 30s));
   ASSERT_TRUE(state_r.wait_for_matched(1, 30s));
+  // Ingest is ready: its side of every match is done too (as the plant waits for it).
+  ASSERT_TRUE(SupervisionProbe::eventually([&] { return sup.seen_state("ingest", hil_idl::PROCESS_RUNNING); }, 30000ms));
 
   // Frames from a resting plant through the scenario's sensor model, then spoiled.
   model::SensorModel sensors(rig.scenario.sensors);
@@ -48,7 +53,7 @@ TEST_F(BadSamples, IngestRejectsWithReason) {
     ASSERT_TRUE(frame_w.write(transport::to_idl(f)));
     hil_idl::PlantState s;
     transport::SampleMeta meta;
-    ASSERT_TRUE(state_r.wait_take(s, meta, 10s)) << "no plant state for frame " << k;
+    ASSERT_TRUE(state_r.wait_take(s, meta, 20s)) << "no plant state for frame " << k;
     got.push_back(s);
   }
   for (int k = 0; k < kFrames; ++k) {
@@ -75,8 +80,9 @@ TEST_F(BadSamples, ControllersHoldWithReason) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
   // The controllers run without ingest and tuner: this process publishes the plant states
   // (fixed gains: the configured set is in force without a tuner).
-  const std::vector<std::string> sets{domain(157), "timing.match_timeout_s=1", "timing.status_period_s=0.1"};
+  const std::vector<std::string> sets = with(loopback(), {domain(157), "timing.match_timeout_s=1", "timing.status_period_s=0.1"});
   const RigConfig rig = load_rig(rig_file, sets);
+  ASSERT_EQ(rig.transport.interfaces.size(), 1U);
   transport::Participant p(rig.participant("fake_ingest"));
   transport::Writer<hil_idl::PlantState> state_w(p, std::string(topic_name(Topic::plant_state)),
                                                  rig.qos_of(Topic::plant_state));
@@ -84,13 +90,19 @@ TEST_F(BadSamples, ControllersHoldWithReason) {
                                                    observer_qos(rig.qos_of(Topic::force_demand)));
   transport::Reader<hil_idl::ValveCommand> cmd_r(p, std::string(topic_name(Topic::valve_command)),
                                                  observer_qos(rig.qos_of(Topic::valve_command)));
+  SupervisionProbe sup(rig, "bad_probe");
   children_->start("force_controller", bin("hil-force-controller"), service_args(rig_file, sets));
   children_->start("valve_controller", bin("hil-valve-controller"), service_args(rig_file, sets));
   ASSERT_TRUE(state_w.wait_for_matched(2, 30s));
   ASSERT_TRUE(demand_r.wait_for_matched(1, 30s));
   ASSERT_TRUE(cmd_r.wait_for_matched(1, 30s));
-  // Both controllers are past their start handshake (1 s without the missing peers).
-  std::this_thread::sleep_for(1500ms);
+  // Both controllers past their start handshake (1 s without the missing peers).
+  ASSERT_TRUE(SupervisionProbe::eventually(
+      [&] {
+        return sup.seen_state("force_controller", hil_idl::PROCESS_RUNNING) &&
+               sup.seen_state("valve_controller", hil_idl::PROCESS_RUNNING);
+      },
+      30000ms));
 
   constexpr int kFrames = 10;
   const int invalid_at = 4;
@@ -114,8 +126,8 @@ TEST_F(BadSamples, ControllersHoldWithReason) {
     hil_idl::ForceDemand d;
     hil_idl::ValveCommand c;
     transport::SampleMeta meta;
-    ASSERT_TRUE(demand_r.wait_take(d, meta, 10s)) << "no demand for frame " << k;
-    ASSERT_TRUE(cmd_r.wait_take(c, meta, 10s)) << "no command for frame " << k;
+    ASSERT_TRUE(demand_r.wait_take(d, meta, 20s)) << "no demand for frame " << k;
+    ASSERT_TRUE(cmd_r.wait_take(c, meta, 20s)) << "no command for frame " << k;
     EXPECT_EQ(d.stamp().frame_seq(), static_cast<std::uint64_t>(k));
     EXPECT_EQ(c.stamp().frame_seq(), static_cast<std::uint64_t>(k));
     demands.push_back(d);

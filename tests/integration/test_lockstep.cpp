@@ -30,6 +30,7 @@ class Lockstep : public RigProcessTest {
       sets.push_back("scenario." + s);
       sim_sets.push_back(s);
     }
+    sets = with(sets, loopback());
     const RigConfig rig = load_rig(rig_file, sets);
     ASSERT_EQ(rig.step_count(), 1500U);
 

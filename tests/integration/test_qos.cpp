@@ -62,11 +62,13 @@ AnyReader make_reader(Topic t, transport::Participant& p, const transport::QosCo
 
 TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{domain(153), "mode=realtime", "timing.observers=1",
-                                      "timing.status_period_s=0.2", "scenario.duration=2.5",
+  // Two observers: a RunCollector and this test's probe readers.
+  const std::vector<std::string> sets = with(loopback(), {domain(153), "mode=realtime", "timing.observers=2",
+                                      "timing.status_period_s=0.2", "scenario.duration=4",
                                       "scenario.sim.rate_hz=500", "qos.plant_state.deadline_s=0.03",
-                                      "qos.force_demand.depth=4"};
+                                      "qos.force_demand.depth=4"});
   const RigConfig rig = load_rig(rig_file, sets);
+  ASSERT_EQ(rig.transport.interfaces.size(), 1U);
   // The table as the processes see it.
   for (Topic t : {Topic::sensor_frame, Topic::plant_truth, Topic::road_sample, Topic::force_demand,
                   Topic::valve_command}) {
@@ -98,7 +100,7 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   transport::QosConfig volatile_gains = rig.qos_of(Topic::gains);
   volatile_gains.durability = transport::Durability::volatile_;
   SupervisionProbe sup(rig, "qos_sup");
-  // The rig's one observer (timing.observers=1): it announces itself, the plant waits for it.
+  // The rig's first observer: it announces itself, the plant waits for it.
   RunCollector collector(rig, {});
   std::atomic<bool> stop_collector{false};
   std::thread collecting([&] { collector.run(60s, [&] { return !stop_collector.load(); }); });
@@ -112,10 +114,31 @@ TEST_F(Qos, EveryTopicFlowsWithConfiguredQos) {
   } join{stop_collector, collecting};
 
   start_services(rig_file, sets);
-  // Let the rig run, then join late on the gains.
+  // The second observer: the probe, once every data reader of the configured QoS has matched its writer.
   ASSERT_TRUE(SupervisionProbe::eventually(
-      [&] { return sup.seen_state("plant", hil_idl::PROCESS_RUNNING) || sup.seen_state("plant", hil_idl::PROCESS_DEGRADED); },
-      30000ms));
+      [&] {
+        for (auto& r : exact) {
+          if (info(r.topic).data && r.counters().matched_writers < 1) return false;
+        }
+        return true;
+      },
+      60000ms));
+  transport::Writer<hil_idl::RigStatus> announce(probe, std::string(topic_name(Topic::rig_status)),
+                                                 rig.qos_of(Topic::rig_status));
+  hil_idl::RigStatus ready;
+  ready.process("qos_probe");
+  ready.state(hil_idl::PROCESS_RUNNING);
+  ready.detail("observer ready");
+  // Until the plant steps (as RunCollector does: one status may miss a late-matching plant).
+  ASSERT_TRUE(SupervisionProbe::eventually(
+      [&] {
+        const auto s = sup.last_status("plant");
+        if (s && s->frame_seq > 0) return true;
+        announce.write(ready);
+        std::this_thread::sleep_for(200ms);
+        return false;
+      },
+      40000ms));
   std::this_thread::sleep_for(500ms);
   AnyReader late_gains = make_reader(Topic::gains, probe, rig.qos_of(Topic::gains));
   AnyReader late_volatile_gains = make_reader(Topic::gains, probe, volatile_gains);

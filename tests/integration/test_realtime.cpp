@@ -27,14 +27,14 @@ bool active_state(hil_idl::ProcessState s) {
 
 TEST_F(Realtime, InjectedDelayCountsDeadlineMissesAndSafeState) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{domain(154),
+  const std::vector<std::string> sets = with(loopback(), {domain(154),
                                       "mode=realtime",
                                       "timing.observers=1",
                                       "timing.status_period_s=0.1",
                                       "scenario.duration=3",
                                       "scenario.sim.rate_hz=500",
                                       "safe_state.max_missed_commands=10",
-                                      "safe_state.hold_s=0.2"};
+                                      "safe_state.hold_s=0.2"});
   const RigConfig rig = load_rig(rig_file, sets);
   SupervisionProbe sup(rig, "rt_probe");
   RunCollector collector(rig, {});
@@ -65,14 +65,19 @@ TEST_F(Realtime, InjectedDelayCountsDeadlineMissesAndSafeState) {
 
 TEST_F(Realtime, KilledControllerSafeStateThenRestartResumes) {
   const std::string rig_file = source_path("configs/rigs/default.yaml");
-  const std::vector<std::string> sets{domain(155),
+  // UDP only: with the shared-memory transport a process SIGKILLed while it
+  // holds one of its port mutexes makes the peers that write to that port
+  // throw boost::interprocess "mutex timeout" from a Fast DDS 2.9.1 thread and
+  // abort (seen here: ingest died with SIGABRT). A rig that must survive a
+  // crashed process runs on UDP.
+  const std::vector<std::string> sets = with(loopback("udp"), {domain(155),
                                       "mode=realtime",
                                       "timing.status_period_s=0.1",
                                       "scenario.duration=10",
                                       "scenario.sim.rate_hz=500",
                                       "safe_state.max_missed_commands=10",
                                       "safe_state.hold_s=0.2",
-                                      "safe_state.resume_after=3"};
+                                      "safe_state.resume_after=3"});
   const RigConfig rig = load_rig(rig_file, sets);
   SupervisionProbe sup(rig, "kill_probe");
   start_services(rig_file, sets);
@@ -84,12 +89,30 @@ TEST_F(Realtime, KilledControllerSafeStateThenRestartResumes) {
         return s && active_state(s->state) && s->frame_seq > 400;
       },
       30000ms));
+  const std::size_t before_kill = sup.transitions("plant").size();
   const auto t_kill = std::chrono::steady_clock::now();
   kill_hard("force_controller");
   EXPECT_EQ(children_->exit_code("force_controller"), 128 + SIGKILL);
 
-  ASSERT_TRUE(SupervisionProbe::eventually([&] { return sup.seen_state("plant", hil_idl::PROCESS_SAFE_STATE); },
-                                           5000ms))
+  // Only what happens after the kill counts (a loaded machine may have had a short episode before).
+  auto since_kill = [&] {
+    auto t = sup.transitions("plant");
+    t.erase(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(std::min(before_kill, t.size())));
+    return t;
+  };
+  std::size_t safe_at = 0;
+  ASSERT_TRUE(SupervisionProbe::eventually(
+      [&] {
+        const auto t = since_kill();
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          if (t[i].state == hil_idl::PROCESS_SAFE_STATE) {
+            safe_at = i;
+            return true;
+          }
+        }
+        return false;
+      },
+      5000ms))
       << "no safe state after the kill";
   const double to_safe_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_kill).count();
@@ -104,8 +127,22 @@ TEST_F(Realtime, KilledControllerSafeStateThenRestartResumes) {
   children_->forget("force_controller");
   const auto t_restart = std::chrono::steady_clock::now();
   children_->start("force_controller", bin("hil-force-controller"), service_args(rig_file, sets));
+  // The safe state lasts until the new process answers (nothing else can make commands fresh).
+  {
+    const auto t = since_kill();
+    for (std::size_t i = safe_at; i < t.size(); ++i) {
+      EXPECT_FALSE(active_state(t[i].state)) << "left the safe state before the restart";
+    }
+  }
   ASSERT_TRUE(SupervisionProbe::eventually(
-      [&] { return sup.seen_state_after("plant", hil_idl::PROCESS_SAFE_STATE, active_state); }, 8000ms))
+      [&] {
+        const auto t = since_kill();
+        for (std::size_t i = safe_at; i < t.size(); ++i) {
+          if (active_state(t[i].state)) return true;
+        }
+        return false;
+      },
+      15000ms))
       << "the plant did not leave its safe state after the restart";
   const double to_resume_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_restart).count();

@@ -149,6 +149,11 @@ int main(int argc, char** argv) {
   cli.add_option("--out,-o", out_path, "JSON with every figure");
   cli.add_option("--duration", duration_s, "seconds of the real-time rig run (b)")->capture_default_str();
   cli.add_option("--raw-duration", raw_duration_s, "seconds of each raw ring benchmark (a)")->capture_default_str();
+  int raw_fifo = 50;
+  cli.add_option("--raw-fifo-priority", raw_fifo,
+                 "SCHED_FIFO priority of the raw ring's cyclic threads (a); default: configs/rigs/realtime.yaml's "
+                 "realtime.sched_fifo_priority, so both run with the same scheduling (0: normal)")
+      ->capture_default_str();
   cli.add_option("--realtime-rig", rt_rig, "rig file of (b)")->capture_default_str();
   cli.add_option("--lockstep-rig", ls_rig, "rig file of (c)")->capture_default_str();
   cli.add_option("--set", sets, "forwarded to both rig runs (e.g. --set transport.transport=shm)");
@@ -216,12 +221,14 @@ int main(int argc, char** argv) {
   // ---- 2. (a) the raw Fast DDS ring -------------------------------------------------
   std::optional<double> raw_p99_us;
   if (!no_raw) {
-    std::cout << "\n== (a) raw Fast DDS ring, 4 hops, 1 kHz, " << raw_duration_s << " s each ==\n";
+    std::cout << "\n== (a) raw Fast DDS ring, 4 hops, 1 kHz, " << raw_duration_s << " s each, SCHED_FIFO " << raw_fifo
+              << " ==\n";
     const fs::path js = work / "bench_dds.json";
     std::vector<std::string> args = {(bin / "bench_dds").string(), "--hil_duration_s=" + fmt(-1, raw_duration_s),
                                      "--benchmark_filter=hops:4", "--benchmark_format=console",
                                      "--benchmark_out_format=json", "--benchmark_out=" + js.string()};
     if (domain >= 0) args.push_back("--hil_domain=" + std::to_string(domain));
+    args.push_back("--hil_fifo_priority=" + std::to_string(raw_fifo));
     const int rc = run(args, work / "bench_dds.log", true);
     const auto j = read_json(js);
     if (rc != 0 || !j) {
@@ -238,6 +245,8 @@ int main(int argc, char** argv) {
                   << " us, p99 " << fmt(0, num(*b, "p99_us")) << " us, max " << fmt(0, num(*b, "max_us"))
                   << " us (" << num(*b, "samples") << " round trips, " << num(*b, "timeouts") << " timeouts)\n";
       }
+      raw["fifo_priority"] = raw_fifo;
+      raw["duration_s"] = raw_duration_s;
       if (raw.contains("BM_RawDdsRing/hops:4/waitset")) raw_p99_us = raw["BM_RawDdsRing/hops:4/waitset"]["p99_us"].get<double>();
       result["raw_ring"] = raw;
       result["raw_ring_google_benchmark"] = *j;

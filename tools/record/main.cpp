@@ -21,10 +21,14 @@
 // Exit codes: 0 recorded and closed; 1 the recording failed on the way (disk
 // full, I/O error: logged, the rig kept running); 2 configuration or command
 // line error (nothing recorded).
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -72,6 +76,19 @@ int main(int argc, char** argv) {
   }
   std::vector<char*> cargs;
   for (auto& a : args) cargs.push_back(a.data());
+  // --rt-priority N: SCHED_FIFO for this thread BEFORE the participant exists,
+  // so Fast DDS's receive threads and the writer thread inherit it.
+  int rt_priority = 0;
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    if (args[i] == "--rt-priority") rt_priority = std::atoi(args[i + 1].c_str());
+  }
+  if (rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = std::min(rt_priority, 99);
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+      std::fprintf(stderr, "hil record: warning: SCHED_FIFO %d refused; normal scheduling\n", sp.sched_priority);
+    }
+  }
 
   ServiceRuntime runtime(hil::rig::Role::observer,
                     "hil record: record rig topics into a session file (SQLite; hil bag info|export, hil replay)");
@@ -94,6 +111,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--paused", paused, "open the session paused (RIG_CMD_RESUME / RECORD_START resumes)");
   cli.add_flag("--overwrite", overwrite, "replace an existing session file");
   cli.add_flag("--sync-full", sync_full, "fsync every commit (power-loss safe; default: crash-safe)");
+  cli.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority (1..99) for the recorder and its DDS receive threads (fewer losses on a loaded host)");
   cli.add_option("--drain-s", drain_s, "at the end, wait this long at most for the last samples")
       ->capture_default_str();
 
@@ -139,13 +158,31 @@ int main(int argc, char** argv) {
     int next_number = 2;
     bool failure_reported = false;
     bool failed_once = false;
+    // The plant counts observers (timing.observers) by a RUNNING RigStatus whose
+    // detail starts with "observer" (hil::rig::kObserverDetailPrefix): announced
+    // once every recorded data topic has its writer matched, so frame 0 is recorded.
+    bool announced = false;
+    auto data_matched = [&] {
+      for (const auto& c : recorder->counters()) {
+        bool data = false;
+        for (const auto& t : hil::rig::kTopics) data = data || (t.data && t.name == c.name);
+        if (data && c.matched_writers < 1) return false;
+      }
+      return true;
+    };
     auto show_state = [&] {
+      if (!announced) {
+        rt.set_state(hil_idl::PROCESS_STARTING, "observer waiting for the rig's writers");
+        return;
+      }
       switch (recorder->state()) {
-        case rec::RecorderState::recording: rt.set_state(hil_idl::PROCESS_RUNNING); break;
-        case rec::RecorderState::paused: rt.set_state(hil_idl::PROCESS_PAUSED, "recording paused"); break;
-        case rec::RecorderState::stopped: rt.set_state(hil_idl::PROCESS_RUNNING, "not recording (stopped)"); break;
+        case rec::RecorderState::recording: rt.set_state(hil_idl::PROCESS_RUNNING, "observer ready"); break;
+        case rec::RecorderState::paused: rt.set_state(hil_idl::PROCESS_PAUSED, "observer: recording paused"); break;
+        case rec::RecorderState::stopped:
+          rt.set_state(hil_idl::PROCESS_RUNNING, "observer: not recording (stopped)");
+          break;
         case rec::RecorderState::failed: {
-          const std::string e = recorder->error();
+          const std::string e = "observer: " + recorder->error();
           rt.set_state(hil_idl::PROCESS_DEGRADED, e.c_str());
           break;
         }
@@ -193,6 +230,11 @@ int main(int argc, char** argv) {
           failure_reported = true;
           show_state();
         }
+      }
+      if (!announced && data_matched()) {
+        announced = true;
+        spdlog::info("observer ready: every recorded data topic has its writer");
+        show_state();
       }
       rt.stats().cycles = recorder->recorded();
       rt.housekeeping();

@@ -141,6 +141,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const PlantTruth v = transport::from_idl(s);
+      ++truths_;
       put(v.stamp.frame_seq, kTruth, v, &Partial::truth);
     }
   }
@@ -237,7 +238,15 @@ std::size_t RunCollector::drain() {
 
 std::size_t RunCollector::poll(std::chrono::nanoseconds timeout) {
   if (finished_) return 0;
-  if (!announced_ && readers_matched()) announce(hil_idl::PROCESS_RUNNING, "observer ready");
+  // Announced once the readers matched, and again every 0.5 s until the
+  // first frame arrives (one status may miss a plant that matches late).
+  if (truths_ == 0 && readers_matched()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!announced_ || now - last_announce_ > std::chrono::milliseconds(500)) {
+      announce(hil_idl::PROCESS_RUNNING, "observer ready");
+      last_announce_ = now;
+    }
+  }
   if (!take_all()) {
     waiter_->wait(timeout);
     take_all();
@@ -248,7 +257,6 @@ std::size_t RunCollector::poll(std::chrono::nanoseconds timeout) {
 bool RunCollector::run(std::chrono::nanoseconds idle_timeout, const std::function<bool()>& keep_going) {
   using Clock = std::chrono::steady_clock;
   auto last_data = Clock::now();
-  std::optional<Clock::time_point> finished_at;
   std::uint64_t seen = counts_.samples;
   while (!finished_ && next_ < expected_) {
     if (keep_going && !keep_going()) break;
@@ -258,10 +266,9 @@ bool RunCollector::run(std::chrono::nanoseconds idle_timeout, const std::functio
       seen = counts_.samples;
       last_data = now;
     }
-    if (plant_finished_) {
-      if (!finished_at) finished_at = now;
-      if (now - *finished_at > options_.drain_after_finish) break;
-    }
+    // After the plant's end: as long as samples still arrive (a collector
+    // that lags catches up), then drain_after_finish of silence.
+    if (plant_finished_ && now - last_data > options_.drain_after_finish) break;
     if (now - last_data > idle_timeout) break;
   }
   finish();

@@ -30,7 +30,8 @@
 /// readers before its process declares itself ready (the writer side of the
 /// match), and once every reader of the collector has matched its writer
 /// (the reader side), poll() publishes RigStatus RUNNING "observer ready"
-/// under its name; the plant waits for `timing.observers` of those. Run the
+/// under its name (again every 0.5 s until the first frame arrives); the
+/// plant waits for `timing.observers` of those. Run the
 /// rig with `--set timing.observers=1` (hil launch --out does) and the
 /// collector sees frame 0 (lockstep then also deepens the writers' history to
 /// timing.observer_depth, so a collector that lags loses nothing).
@@ -75,7 +76,7 @@ class RunCollector {
     std::string plant_name = "plant";   ///< whose RigStatus tells safe state and the end of the run
     std::uint64_t window = 2000;        ///< frames a row may wait for a missing part
     std::int32_t reader_depth = 4096;   ///< history of each reader (observer_qos)
-    /// After the plant reported the end: how long to wait for the last samples.
+    /// After the plant reported the end: how long a silence ends the run.
     std::chrono::milliseconds drain_after_finish{1000};
   };
 
@@ -99,8 +100,9 @@ class RunCollector {
   std::size_t poll(std::chrono::nanoseconds timeout);
 
   /// poll() until every expected row is handed on or given up, or the plant
-  /// reported the end and `drain_after_finish` passed, or nothing arrived
-  /// for `idle_timeout`, or `keep_going` returned false; then finish().
+  /// reported the end and nothing arrived for `drain_after_finish`, or
+  /// nothing arrived for `idle_timeout`, or `keep_going` returned false;
+  /// then finish().
   /// @return true if every expected row was handed on
   bool run(std::chrono::nanoseconds idle_timeout, const std::function<bool()>& keep_going = {});
 
@@ -171,6 +173,8 @@ class RunCollector {
   bool plant_finished_ = false;
   bool finished_ = false;
   bool announced_ = false;
+  std::uint64_t truths_ = 0;  ///< plant truth samples taken (the plant is stepping)
+  std::chrono::steady_clock::time_point last_announce_{};
   CollectorCounts counts_;
 };
 
