@@ -8,6 +8,7 @@ add_library(hil_transport
   src/participant.cpp
   src/qos.cpp
   src/shm.cpp
+  src/shm_sweep.cpp
   src/types.cpp
   src/waiter.cpp)
 target_include_directories(hil_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

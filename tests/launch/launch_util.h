@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "hil/transport/shm.h"
+#include "hil/transport/shm_sweep.h"
 
 namespace hil::launch::test {
 
@@ -148,52 +149,12 @@ inline std::vector<pid_t> started_pids(const std::string& output) {
 
 inline bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
-/// Fast DDS files in /dev/shm that some live process maps or holds open.
-inline std::set<std::string> shm_in_use() {
-  std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string n = e.path().filename().string();
-    if (n.empty() || n[0] < '0' || n[0] > '9') continue;
-    std::ifstream maps(e.path() / "maps");
-    std::string line;
-    while (std::getline(maps, line)) {
-      const auto p = line.find("/dev/shm/");
-      if (p != std::string::npos) out.insert(line.substr(p + 9));
-    }
-    std::error_code ec;
-    for (const auto& fd : fs::directory_iterator(e.path() / "fd", ec)) {
-      std::error_code ec2;
-      const std::string t = fs::read_symlink(fd.path(), ec2).string();
-      if (!ec2 && t.rfind("/dev/shm/", 0) == 0) out.insert(t.substr(9));
-    }
-  }
-  return out;
-}
-
-/// The family of a Fast DDS file (as hil launch's sweep groups them):
-/// "sem.fastrtps_port7410_mutex", "fastrtps_port7410_el" -> "fastrtps_port7410".
-inline std::string shm_family(std::string f) {
-  if (f.rfind("sem.", 0) == 0) f = f.substr(4);
-  for (const std::string s : {"_mutex", "_el", "_sl"}) {
-    if (f.size() > s.size() && f.compare(f.size() - s.size(), s.size(), s) == 0) {
-      f.resize(f.size() - s.size());
-      break;
-    }
-  }
-  return f;
-}
-
-/// The DDS port of a port family ("fastrtps_port57910"), or -1.
-inline long shm_port_of(const std::string& family) {
-  const std::string p = "fastrtps_port";
-  if (family.rfind(p, 0) != 0 || family.size() == p.size()) return -1;
-  long port = 0;
-  for (std::size_t i = p.size(); i < family.size(); ++i) {
-    if (family[i] < '0' || family[i] > '9') return -1;
-    port = port * 10 + (family[i] - '0');
-  }
-  return port;
-}
+// File families and ports as hil::transport::ShmSweep names them (its own
+// unit tests check those rules); which files are orphans is decided here
+// independently of the sweep under test.
+inline std::string shm_family(const std::string& f) { return hil::transport::ShmSweep::family_of(f); }
+inline long shm_port_of(const std::string& family) { return hil::transport::ShmSweep::port_of_family(family); }
+inline std::set<std::string> shm_in_use() { return hil::transport::ShmSweep::in_use("/dev/shm", true); }
 
 /// Remembers the Fast DDS files in /dev/shm at construction; orphans()
 /// lists those created since whose family no live process uses (what a

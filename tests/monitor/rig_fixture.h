@@ -30,6 +30,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hil/transport/shm_sweep.h"
+
 namespace hil::monitor::test {
 
 namespace fs = std::filesystem;
@@ -50,41 +52,6 @@ inline std::string read_file(const fs::path& p) {
 inline std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-/// /dev/shm files (names) process `pid` maps or holds open now.
-inline std::set<std::string> shm_files_of(pid_t pid) {
-  std::set<std::string> out;
-  const fs::path proc = fs::path("/proc") / std::to_string(pid);
-  std::ifstream maps(proc / "maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto p = line.find("/dev/shm/");
-    if (p != std::string::npos) {
-      std::string n = line.substr(p + 9);
-      if (const auto sp = n.find(' '); sp != std::string::npos) n.resize(sp);
-      out.insert(n);
-    }
-  }
-  std::error_code ec;
-  for (const auto& fd : fs::directory_iterator(proc / "fd", ec)) {
-    std::error_code ec2;
-    const std::string t = fs::read_symlink(fd.path(), ec2).string();
-    if (!ec2 && t.rfind("/dev/shm/", 0) == 0) out.insert(t.substr(9));
-  }
-  return out;
-}
-
-/// Names of /dev/shm files some live process uses.
-inline std::set<std::string> shm_in_use() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/proc", ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.empty() || n[0] < '0' || n[0] > '9') continue;
-    for (auto& f : shm_files_of(static_cast<pid_t>(std::stol(n)))) out.insert(f);
-  }
-  return out;
 }
 
 /// A child of the test: own process group, stdout and stderr to files.
@@ -180,7 +147,8 @@ class Rig {
   /// `extra[process]`: arguments of one process; `extra["*"]`: of every process.
   Rig(std::uint32_t domain, const fs::path& dir, std::map<std::string, std::vector<std::string>> extra = {},
       double duration_s = 60.0)
-      : domain_(domain), dir_(dir) {
+      : domain_(domain), dir_(dir), shm_(domain) {
+    shm_.set_own_process_counts(true);  // the test or benchmark may still have participants of its own
     for (const char* p : kProcesses) {
       std::vector<std::string> args{exe(p), "--rig", rig_file(), "--name", p, "--set",
                                     "domain_id=" + std::to_string(domain), "--set",
@@ -197,42 +165,23 @@ class Rig {
   /// Remembers every live child's /dev/shm files (call while they run).
   void note_shm() {
     for (auto& [n, c] : children_) {
-      if (!c->poll()) {
-        auto f = shm_files_of(c->pid());
-        ours_.insert(f.begin(), f.end());
-      }
+      if (!c->poll()) shm_.note_process(c->pid());
     }
   }
-  const std::set<std::string>& shm_seen() const { return ours_; }
 
-  /// SIGTERM every live child (SIGKILL after the grace); then removes the
-  /// /dev/shm files of ours no live process uses (a SIGKILLed child's).
+  /// SIGTERM every live child (SIGKILL after the grace); then removes what a
+  /// SIGKILLed child left in /dev/shm (hil::transport::ShmSweep: whole
+  /// families, this domain only, nothing a live process uses).
   void stop() {
     if (stopped_) return;
     stopped_ = true;
     note_shm();
     for (auto& [n, c] : children_) c->signal(SIGTERM);
     for (auto& [n, c] : children_) c->wait(5000ms);
-    sweep_shm();
+    shm_.sweep();
   }
-  void sweep_shm() {
-    const auto busy = shm_in_use();
-    for (const auto& n : ours_) {
-      if (busy.count(n) == 0) {
-        std::error_code ec;
-        fs::remove(fs::path("/dev/shm") / n, ec);
-      }
-    }
-  }
-  /// Our files still in /dev/shm that no live process uses (must be none after stop()).
-  std::vector<std::string> leftovers() const {
-    const auto busy = shm_in_use();
-    std::vector<std::string> out;
-    for (const auto& n : ours_) {
-      if (busy.count(n) == 0 && fs::exists(fs::path("/dev/shm") / n)) out.push_back(n);
-    }
-    return out;
-  }
+  /// Files of the families our children used still in /dev/shm (must be none after stop()).
+  std::vector<std::string> leftovers() const { return shm_.left_by_children(); }
   std::string logs() const {
     std::string s;
     for (const auto& [n, c] : children_) s += "---- " + n + "\n" + c->err().substr(0, 4000) + "\n";
@@ -243,7 +192,7 @@ class Rig {
   std::uint32_t domain_;
   fs::path dir_;
   std::map<std::string, std::unique_ptr<Child>> children_;
-  std::set<std::string> ours_;
+  transport::ShmSweep shm_;
   bool stopped_ = false;
 };
 

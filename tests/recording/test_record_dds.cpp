@@ -17,6 +17,7 @@
 #include "hil/recording/session.h"
 #include "hil/rig/rig_config.h"
 #include "hil/rig/topics.h"
+#include "hil/transport/shm_sweep.h"
 #include "samples.h"
 #include "test_support.h"
 
@@ -242,7 +243,7 @@ TEST(RecordProcess, SigkillLeavesReadableFile) {
     std::this_thread::sleep_for(300ms);  // the recorder's writer thread is up
     std::thread t([&] { pub.run(w, 1000.0, 100000); });
     std::this_thread::sleep_for(2000ms);
-    held = shm_files_of(recorder.pid());
+    held = transport::ShmSweep::used_by(recorder.pid());
     recorder.signal(SIGKILL);  // while samples keep coming
     killed_at = Clock::now();
     std::this_thread::sleep_for(200ms);

@@ -183,25 +183,6 @@ inline transport::ParticipantConfig loopback(std::uint32_t domain, const std::st
   return c;
 }
 
-/// Fast DDS files in /dev/shm that process `pid` maps or holds open.
-inline std::set<std::string> shm_files_of(pid_t pid) {
-  std::set<std::string> out;
-  const fs::path proc = fs::path("/proc") / std::to_string(pid);
-  std::ifstream maps(proc / "maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    const auto p = line.find("/dev/shm/");
-    if (p != std::string::npos && transport::is_fastdds_shm_name(line.substr(p + 9))) out.insert(line.substr(p + 9));
-  }
-  std::error_code ec;
-  for (const auto& fd : fs::directory_iterator(proc / "fd", ec)) {
-    std::error_code ec2;
-    const std::string t = fs::read_symlink(fd.path(), ec2).string();
-    if (!ec2 && t.rfind("/dev/shm/", 0) == 0 && transport::is_fastdds_shm_name(t.substr(9))) out.insert(t.substr(9));
-  }
-  return out;
-}
-
 /// node and the npm packages of tools/js, or why not.
 inline std::string node_unavailable() {
   if (std::system("node --version > /dev/null 2>&1") != 0) return "node is not installed";

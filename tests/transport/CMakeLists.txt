@@ -9,5 +9,6 @@ hil_add_gtest(NAME test_transport
     test_transports.cpp
     test_lockstep.cpp
     test_alloc.cpp
+    test_shm_sweep.cpp
   LIBS hil_transport yaml-cpp
   LABELS "unit;dds")

@@ -1,5 +1,5 @@
 # hil-launch: start, supervise and stop every process of a rig; collect its run.
-add_executable(hil-launch main.cpp supervisor.cpp shm_sweep.cpp observer.cpp types.cpp)
+add_executable(hil-launch main.cpp supervisor.cpp observer.cpp types.cpp)
 hil_target_defaults(hil-launch)
 target_link_libraries(hil-launch PRIVATE hil_rig hil_sim hil_app hil_transport CLI11::CLI11 spdlog::spdlog Threads::Threads)
 

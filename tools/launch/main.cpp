@@ -38,7 +38,7 @@
 #include "hil/rig/rig.h"
 #include "hil/sim/report.h"
 #include "observer.h"
-#include "shm_sweep.h"
+#include "hil/transport/shm_sweep.h"
 #include "supervisor.h"
 
 namespace {
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
                rig.source, hil::rig::to_string(rig.mode), rig.scenario.name, rig.step_count(),
                rig.scenario.sim.rate_hz, rig.domain_id, specs.size());
 
-  hil::launch::ShmSweep shm(rig.domain_id);
+  hil::transport::ShmSweep shm(rig.domain_id);
   Supervisor sup(specs);
   enum class Phase { running, finishing, stopping };
   Phase phase = Phase::running;

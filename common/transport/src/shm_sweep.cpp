@@ -1,4 +1,4 @@
-#include "shm_sweep.h"
+#include "hil/transport/shm_sweep.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 
 #include "hil/transport/shm.h"
 
-namespace hil::launch {
+namespace hil::transport {
 namespace fs = std::filesystem;
 
 namespace {
@@ -78,7 +78,7 @@ std::set<std::string> ShmSweep::used_by(pid_t pid, const std::string& dir) {
   return out;
 }
 
-std::set<std::string> ShmSweep::in_use(const std::string& dir) {
+std::set<std::string> ShmSweep::in_use(const std::string& dir, bool include_self) {
   std::set<std::string> out;
   std::error_code ec;
   const std::string self = std::to_string(::getpid());
@@ -87,7 +87,7 @@ std::set<std::string> ShmSweep::in_use(const std::string& dir) {
     if (n.empty() || !std::isdigit(static_cast<unsigned char>(n[0]))) continue;
     // Not this process: its participants are deleted by now, but Fast DDS
     // keeps other processes' segments mapped until exit, which is no use.
-    if (n == self) continue;
+    if (n == self && !include_self) continue;
     scan_process(e.path().string(), dir + "/", out);
   }
   return out;
@@ -133,7 +133,7 @@ std::vector<std::string> ShmSweep::sweep() {
   }
   if (candidates.empty()) return {};
   std::set<std::string> busy;
-  for (const auto& n : in_use(dir_)) busy.insert(family_of(n));
+  for (const auto& n : in_use(dir_, own_process_counts_)) busy.insert(family_of(n));
   std::vector<std::string> removed;
   for (const auto& n : now) {
     const std::string f = family_of(n);
@@ -144,4 +144,4 @@ std::vector<std::string> ShmSweep::sweep() {
   return removed;
 }
 
-}  // namespace hil::launch
+}  // namespace hil::transport

@@ -1,8 +1,9 @@
 #pragma once
 /// @file shm_sweep.h
-/// What `hil launch` does about the files Fast DDS keeps in /dev/shm
-/// (`fastrtps_*`, `sem.fastrtps_*`, `fast_datasharing_*`): a process that
-/// shuts down cleanly removes its own; a killed one leaves them behind.
+/// Cleaning up after killed processes: the files Fast DDS keeps in /dev/shm
+/// (`fastrtps_*`, `sem.fastrtps_*`, `fast_datasharing_*`) are removed by a
+/// process that shuts down cleanly; a killed one leaves them behind. Whoever
+/// starts rig processes (`hil launch`, the multi-process tests) does this:
 ///
 ///  1. snapshot the Fast DDS names before the first child starts;
 ///  2. while children run, note the files each has mapped or open
@@ -21,9 +22,9 @@
 /// receiving). A family with a member in use is alive. Port families
 /// (`fastrtps_port<N>`) are attributed to a domain by their port number
 /// (7400 + 250 x domain ...), so another rig's ports, in use or not, are
-/// never touched. The launcher itself still maps the segments of the
-/// children it talked to (Fast DDS unmaps them only at exit): its own maps
-/// do not count.
+/// never touched. The sweeping process itself may still map the segments of
+/// the children it talked to (Fast DDS unmaps them only at exit): its own
+/// maps do not count, so it must have deleted its participants first.
 /// Not real-time.
 
 #include <sys/types.h>
@@ -33,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace hil::launch {
+namespace hil::transport {
 
 class ShmSweep {
  public:
@@ -44,6 +45,10 @@ class ShmSweep {
   static std::string family_of(const std::string& name);
   /// The DDS port of a port family ("fastrtps_port7410" -> 7410), or -1.
   static long port_of_family(const std::string& family);
+
+  /// A process that sweeps while it still has participants of its own (a
+  /// test, a benchmark) counts its own maps as in use: call with true.
+  void set_own_process_counts(bool counts) { own_process_counts_ = counts; }
 
   /// Step 2 for one process.
   void note_process(pid_t pid);
@@ -58,8 +63,9 @@ class ShmSweep {
   /// Files of the families the children used that are still there.
   std::vector<std::string> left_by_children() const;
 
-  /// Fast DDS files in `dir` that some other process on the host maps or holds open.
-  static std::set<std::string> in_use(const std::string& dir = "/dev/shm");
+  /// Fast DDS files in `dir` that some other process on the host (or, with
+  /// `include_self`, any process) maps or holds open.
+  static std::set<std::string> in_use(const std::string& dir = "/dev/shm", bool include_self = false);
   /// Fast DDS files of `dir` that process `pid` maps or holds open.
   static std::set<std::string> used_by(pid_t pid, const std::string& dir = "/dev/shm");
 
@@ -70,6 +76,7 @@ class ShmSweep {
   std::string dir_;
   std::set<std::string> snapshot_;
   std::set<std::string> noted_;
+  bool own_process_counts_ = false;
 };
 
-}  // namespace hil::launch
+}  // namespace hil::transport
