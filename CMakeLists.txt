@@ -57,11 +57,10 @@ set(HIL_SUBDIRS
 # sibling library is mid-edit), as a ;-list: -DHIL_EXCLUDE="common/metrics".
 set(HIL_EXCLUDE "" CACHE STRING "source directories to skip")
 
-# The distributed rig (services, hil launch, recording, monitoring) runs end to
-# end but its lockstep loop still loses frames under heavy load and its
-# integration tests are not yet verified from a clean clone: it stays out of the
-# default build until they are (see the issue notes). -DHIL_WITH_RIG=ON builds it.
-option(HIL_WITH_RIG "build the distributed DDS rig, hil launch, recording and monitoring" OFF)
+# The distributed rig (services, hil launch, recording, monitoring) is part of
+# the default build. -DHIL_WITH_RIG=OFF leaves it out (the plain-C++ core,
+# hil sim and its tools only: a machine without Fast DDS's runtime needs).
+option(HIL_WITH_RIG "build the distributed DDS rig, hil launch, recording and monitoring" ON)
 set(HIL_RIG_DIRS
   common/rig common/monitor common/recording
   services/plant services/ingest services/force_controller services/valve_controller services/tuner

@@ -13,7 +13,13 @@ packages=(
   libcpp-httplib-dev
   gnuplot-nox
   iproute2 procps
+  chromium
 )
+# Node.js runs the independent readers of the tests (MCAP, omgidl) and the
+# page's test driver. A machine that has node and npm already (NodeSource's
+# nodejs bundles npm) keeps them; otherwise Debian's.
+if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
