@@ -7,18 +7,6 @@
 #include "hil/model/play_operator.h"
 
 namespace hil::model {
-namespace {
-
-constexpr double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
-/// A rate that would push a state beyond a one-sided limit is cut to zero.
-constexpr double stop_at_limits(double value, double rate, double limit) {
-  if (value >= limit && rate > 0.0) return 0.0;
-  if (value <= -limit && rate < 0.0) return 0.0;
-  return rate;
-}
-
-}  // namespace
 
 double valve_opening_m(const ActuatorParams& actuator, double x_v_anchor, double x_sp_m) {
   return actuator.backlash_enabled ? play_output(x_v_anchor, x_sp_m, actuator.backlash_half_width_m) : x_sp_m;
@@ -31,56 +19,28 @@ EffectiveRoad effective_road(const PlantParams& params, const PlantVector& x, co
 
 PlantCoefficients::PlantCoefficients(const PlantParams& p)
     : params(p),
+      actuator_active(p.actuator_active),
+      hold_mechanics(p.hold_mechanics),
+      filter_enabled(p.road_filter.enabled),
+      backlash_enabled(p.actuator.backlash_enabled),
+      b_s(p.vehicle.b_s_nspm),
+      k_s(p.vehicle.k_s_npm),
+      b_t(p.vehicle.b_t_nspm),
+      k_t(p.vehicle.k_t_npm),
       inv_m_s(1.0 / p.vehicle.m_s_kg),
       inv_m_u(1.0 / p.vehicle.m_u_kg),
       inv_tau(1.0 / p.actuator.tau_s),
       inv_A_p(1.0 / p.actuator.A_p_m2),
+      beta(p.actuator.beta_per_s),
+      P_s(p.actuator.P_s_pa),
       alpha_A_p2(p.actuator.alpha_npm5 * p.actuator.A_p_m2 * p.actuator.A_p_m2),
       gamma_A_p(p.actuator.gamma * p.actuator.A_p_m2),
       force_limit(p.actuator.force_limit_n()),
+      stroke(p.actuator.spool_stroke_m),
+      play_half_width(p.actuator.backlash_half_width_m),
       filter_w(2.0 * std::numbers::pi * p.road_filter.cutoff_hz),
-      filter_w2(filter_w * filter_w) {}
-
-PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
-                             const road::RoadPoint& road_raw, double x_v_anchor) {
-  const PlantParams& params = c.params;
-  const VehicleParams& v = params.vehicle;
-  const ActuatorParams& a = params.actuator;
-  PlantVector dx = PlantVector::Zero();
-
-  // Road filter (critically damped second order), driven by the raw road.
-  if (params.road_filter.enabled) {
-    dx[kZrf] = x[kDzrf];
-    dx[kDzrf] = c.filter_w2 * (road_raw.z_r_m - x[kZrf]) - 2.0 * c.filter_w * x[kDzrf];
-  }
-  const EffectiveRoad road = effective_road(params, x, road_raw);
-
-  const double f_a = params.actuator_active ? x[kFa] : 0.0;
-  const double susp_vel = x[kDzs] - x[kDzu];
-
-  if (!params.hold_mechanics) {
-    const double f_susp = v.b_s_nspm * susp_vel + v.k_s_npm * (x[kZs] - x[kZu]);
-    const double f_tyre = v.b_t_nspm * (road.dz_r_mps - x[kDzu]) + v.k_t_npm * (road.z_r_m - x[kZu]);
-    dx[kZs] = x[kDzs];
-    dx[kDzs] = (-f_susp + f_a) * c.inv_m_s;                 // (1)
-    dx[kZu] = x[kDzu];
-    dx[kDzu] = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
-  }
-
-  // Servo valve (3), with the command clipped to the stroke and end stops.
-  const double i_sv = std::clamp(i_sv_m, -a.spool_stroke_m, a.spool_stroke_m);
-  dx[kXsp] = stop_at_limits(x[kXsp], (i_sv - x[kXsp]) * c.inv_tau, a.spool_stroke_m);
-
-  // Actuator (4): the opening past the play sets flow and its direction.
-  if (params.actuator_active) {
-    const double x_v = valve_opening_m(a, x_v_anchor, x[kXsp]);
-    const double pressure_margin_pa = std::max(0.0, a.P_s_pa - sgn(x_v) * f_a * c.inv_A_p);
-    const double df_a = -c.alpha_A_p2 * susp_vel - a.beta_per_s * f_a +
-                        c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
-    dx[kFa] = stop_at_limits(f_a, df_a, c.force_limit);
-  }
-  return dx;
-}
+      filter_w2(filter_w * filter_w),
+      two_filter_w(2.0 * filter_w) {}
 
 PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, double i_sv_m,
                              const road::RoadPoint& road_raw, double x_v_anchor) {
@@ -115,14 +75,14 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
 }
 
 void QuarterCarPlant::project_onto_limits() {
-  const ActuatorParams& a = params_.actuator;
-  x_[kXsp] = std::clamp(x_[kXsp], -a.spool_stroke_m, a.spool_stroke_m);
-  if (params_.actuator_active) {
-    x_[kFa] = std::clamp(x_[kFa], -a.force_limit_n(), a.force_limit_n());
+  x_[kXsp] = std::clamp(x_[kXsp], -coeff_.stroke, coeff_.stroke);
+  if (coeff_.actuator_active) {
+    x_[kFa] = std::clamp(x_[kFa], -coeff_.force_limit, coeff_.force_limit);
   } else {
     x_[kFa] = 0.0;
   }
-  x_v_ = valve_opening_m(a, x_v_, x_[kXsp]);
+  if (coeff_.backlash_enabled) x_v_ = play_output(x_v_, x_[kXsp], coeff_.play_half_width);
+  else x_v_ = x_[kXsp];
 }
 
 void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t_s_ + dt_s); }
@@ -130,21 +90,26 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t
 void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   const double dt_s = t_end_s - t_s_;
   i_sv_applied_m_ = i_sv_m;
+  // Eq. (3)'s command clipped to the stroke once: it is held over the whole advance.
+  const double i_sv = std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
   const int n = substeps_for(dt_s);
   const double h = dt_s / n;
+  const double half_h = 0.5 * h;
+  const double sixth_h = h / 6.0;
   const double t_begin = t_s_;
   road::RoadPoint r0 = road_->sample(t_s_);
   for (int k = 0; k < n; ++k) {
     // Time from the step's start, not accumulated, so lockstep and sim agree bit for bit.
     const double t0 = t_begin + h * k;
     const double t1 = (k + 1 == n) ? t_end_s : t_begin + h * (k + 1);
-    const road::RoadPoint rm = road_->sample(t0 + 0.5 * h);
+    const road::RoadPoint rm = road_->sample(t0 + half_h);
     const road::RoadPoint r1 = road_->sample(t1);
-    const PlantVector k1 = plant_derivative(coeff_, x_, i_sv_m, r0, x_v_);
-    const PlantVector k2 = plant_derivative(coeff_, x_ + (0.5 * h) * k1, i_sv_m, rm, x_v_);
-    const PlantVector k3 = plant_derivative(coeff_, x_ + (0.5 * h) * k2, i_sv_m, rm, x_v_);
-    const PlantVector k4 = plant_derivative(coeff_, x_ + h * k3, i_sv_m, r1, x_v_);
-    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    // Classic RK4; the play memory x_v_ is frozen within the sub-step.
+    const PlantVector k1 = detail::plant_derivative_clipped(coeff_, x_, i_sv, r0, x_v_);
+    const PlantVector k2 = detail::plant_derivative_clipped(coeff_, x_ + half_h * k1, i_sv, rm, x_v_);
+    const PlantVector k3 = detail::plant_derivative_clipped(coeff_, x_ + half_h * k2, i_sv, rm, x_v_);
+    const PlantVector k4 = detail::plant_derivative_clipped(coeff_, x_ + h * k3, i_sv, r1, x_v_);
+    x_ += sixth_h * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     project_onto_limits();
     r0 = r1;
   }

@@ -27,8 +27,12 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
+
 #include "hil/core/signals.h"
 #include "hil/model/plant_params.h"
+#include "hil/model/play_operator.h"
 #include "hil/road/road.h"
 
 namespace hil::model {
@@ -48,20 +52,102 @@ struct EffectiveRoad {
 
 /// The plant's parameters folded into the products and inverses the ODE
 /// uses, computed once (the right-hand side runs ~280 000 times per simulated
-/// 7 s, and divisions dominate it otherwise).
+/// 7 s, and divisions dominate it otherwise). Plain copies of the parameters
+/// the right-hand side reads, so its inner loop touches one flat struct.
 struct PlantCoefficients {
   explicit PlantCoefficients(const PlantParams& params);
   PlantParams params;
-  double inv_m_s, inv_m_u, inv_tau, inv_A_p;
+  // Mode switches (PlantParams).
+  bool actuator_active, hold_mechanics, filter_enabled, backlash_enabled;
+  // Vehicle (1)-(2).
+  double b_s, k_s, b_t, k_t;
+  double inv_m_s, inv_m_u;
+  // Valve (3) and actuator (4).
+  double inv_tau, inv_A_p;
+  double beta;         ///< β [1/s]
+  double P_s;          ///< supply pressure [Pa]
   double alpha_A_p2;   ///< α A_p², the oil column's stiffness [N/m]
   double gamma_A_p;    ///< γ A_p
-  double force_limit;  ///< P_s A_p
+  double force_limit;  ///< P_s A_p [N]
+  double stroke;       ///< spool stroke [m]
+  double play_half_width;  ///< backlash half-width h [m]
+  // Road filter.
   double filter_w, filter_w2;
+  double two_filter_w;  ///< 2ω (the critically damped filter's damping term)
 };
 
+namespace detail {
+
+constexpr double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+/// A rate that would push a state beyond a one-sided limit is cut to zero.
+constexpr double stop_at_limits(double value, double rate, double limit) {
+  if (value >= limit && rate > 0.0) return 0.0;
+  if (value <= -limit && rate < 0.0) return 0.0;
+  return rate;
+}
+
+/// The right-hand side with the valve command already clipped to the stroke
+/// (i_sv_clipped_m = clamp(i_sv, ±stroke), constant over a sub-step, so the
+/// integrator clips once per advance). Inline: the integrator calls it four
+/// times per RK4 sub-step and the call overhead and the by-value return are
+/// otherwise a large share of its cost.
+[[gnu::always_inline]] inline PlantVector plant_derivative_clipped(const PlantCoefficients& c,
+                                                                  const PlantVector& x,
+                                                                  double i_sv_clipped_m,
+                                                                  const road::RoadPoint& road_raw,
+                                                                  double x_v_anchor) {
+  PlantVector dx;
+
+  // Road filter (critically damped second order), driven by the raw road.
+  double z_r_m = road_raw.z_r_m;
+  double dz_r_mps = road_raw.dz_r_mps;
+  if (c.filter_enabled) {
+    dx[kZrf] = x[kDzrf];
+    dx[kDzrf] = c.filter_w2 * (road_raw.z_r_m - x[kZrf]) - c.two_filter_w * x[kDzrf];
+    z_r_m = x[kZrf];
+    dz_r_mps = x[kDzrf];
+  } else {
+    dx[kZrf] = 0.0;
+    dx[kDzrf] = 0.0;
+  }
+
+  const double f_a = c.actuator_active ? x[kFa] : 0.0;
+  const double susp_vel = x[kDzs] - x[kDzu];
+
+  if (!c.hold_mechanics) {
+    const double f_susp = c.b_s * susp_vel + c.k_s * (x[kZs] - x[kZu]);
+    const double f_tyre = c.b_t * (dz_r_mps - x[kDzu]) + c.k_t * (z_r_m - x[kZu]);
+    dx[kZs] = x[kDzs];
+    dx[kDzs] = (-f_susp + f_a) * c.inv_m_s;                 // (1)
+    dx[kZu] = x[kDzu];
+    dx[kDzu] = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
+  } else {
+    dx[kZs] = dx[kDzs] = dx[kZu] = dx[kDzu] = 0.0;
+  }
+
+  // Servo valve (3), end stops.
+  dx[kXsp] = stop_at_limits(x[kXsp], (i_sv_clipped_m - x[kXsp]) * c.inv_tau, c.stroke);
+
+  // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
+  if (c.actuator_active) {
+    const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x[kXsp], c.play_half_width) : x[kXsp];
+    const double pressure_margin_pa = std::max(0.0, c.P_s - sgn(x_v) * f_a * c.inv_A_p);
+    const double df_a = -c.alpha_A_p2 * susp_vel - c.beta * f_a + c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
+    dx[kFa] = stop_at_limits(f_a, df_a, c.force_limit);
+  } else {
+    dx[kFa] = 0.0;
+  }
+  return dx;
+}
+
+}  // namespace detail
+
 /// Right-hand side of the plant ODE. Pure: no state besides its arguments.
-PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
-                             const road::RoadPoint& road_raw, double x_v_anchor);
+inline PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
+                                    const road::RoadPoint& road_raw, double x_v_anchor) {
+  return detail::plant_derivative_clipped(c, x, std::clamp(i_sv_m, -c.stroke, c.stroke), road_raw, x_v_anchor);
+}
 
 /// Same, from the parameters (builds the coefficients: for tests and tools).
 /// @param x_v_anchor  play operator output at the start of the sub-step
