@@ -37,6 +37,7 @@ std::array<double, kSensorChannelCount> truth_channels(const PlantTruth& t) {
 
 SensorModel::SensorModel(const SensorParams& params) : params_(params), rng_(params.seed) {
   throw_if_any(params_.validate(), "sensor parameters");
+  for (const ChannelCalibration& c : params_.channels) noisy_ = noisy_ || c.noise_std > 0.0;
 }
 
 SensorFrame SensorModel::sample(const PlantTruth& truth, const FrameStamp& stamp) {
@@ -44,6 +45,15 @@ SensorFrame SensorModel::sample(const PlantTruth& truth, const FrameStamp& stamp
   frame.stamp = stamp;
   frame.t_s = truth.t_s;
   const auto si = truth_channels(truth);
+  if (!noisy_) {
+    // Noiseless (the default): n = 0. The only difference to drawing and
+    // scaling by 0 is the sign of an exact zero (si + (±0) vs si).
+    for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+      const ChannelCalibration& c = params_.channels[i];
+      frame.raw[i] = (si[i] - c.offset) / c.gain;
+    }
+    return frame;
+  }
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
     const ChannelCalibration& c = params_.channels[i];
     // Always draw, so the noise sequence does not depend on which channels are noisy.

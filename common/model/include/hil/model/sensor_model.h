@@ -39,7 +39,8 @@ class SensorModel {
   /// @throws ConfigError on invalid parameters.
   explicit SensorModel(const SensorParams& params);
 
-  /// One raw frame from the truth. Advances the noise generator (8 draws).
+  /// One raw frame from the truth. Advances the noise generator (8 draws)
+  /// when any channel is noisy.
   SensorFrame sample(const PlantTruth& truth, const FrameStamp& stamp);
 
   const SensorParams& params() const { return params_; }
@@ -48,6 +49,9 @@ class SensorModel {
   SensorParams params_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  /// Some channel has noise_std > 0. Without noise the generator is not
+  /// drawn at all (nothing depends on its sequence then).
+  bool noisy_ = false;
 };
 
 /// Values in SI units in SensorChannel order.
