@@ -7,13 +7,17 @@
 namespace hil::road {
 
 RoadPoint Paper1Road::sample(double t_s) const {
+  double amplitude_m = 0.0;
   if (t_s >= kPiece1StartS && t_s <= kPiece1EndS) {
-    return {-kAmplitudeM * std::sin(t_s), -kAmplitudeM * std::cos(t_s)};
+    amplitude_m = -kAmplitudeM;
+  } else if (t_s >= kPiece2StartS && t_s <= kPiece2EndS) {
+    amplitude_m = kAmplitudeM;
+  } else {
+    return {0.0, 0.0};
   }
-  if (t_s >= kPiece2StartS && t_s <= kPiece2EndS) {
-    return {kAmplitudeM * std::sin(t_s), kAmplitudeM * std::cos(t_s)};
-  }
-  return {0.0, 0.0};
+  // One call site, so sin and cos of the same t fold into one sincos (the
+  // plant samples the road twice per RK4 sub-step; this is most of its cost).
+  return {amplitude_m * std::sin(t_s), amplitude_m * std::cos(t_s)};
 }
 
 std::string Paper1Road::describe() const {
