@@ -47,6 +47,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 enable_testing()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HilTest)
+include(HilChildren)
 
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS

@@ -12,6 +12,7 @@ add_library(hil_rig
   src/inputs.cpp
   src/realtime.cpp
   src/service_runtime.cpp
+  src/controller_shell.cpp
   src/run_collector.cpp
   src/fault_injection.cpp
   src/type_objects.cpp)

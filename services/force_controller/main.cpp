@@ -8,12 +8,12 @@
 //
 // Rejected input (PlantState invalid or non-finite): the force loop holds
 // f_d; the service counts it and logs the reason once per status period.
+// The gains, the lockstep gains gate and the loop: hil::rig::ControllerShell.
 #include <spdlog/spdlog.h>
 
 #include <optional>
 
 #include "hil/control/force_loop.h"
-#include "hil/control/gains.h"
 #include "hil/ingest/ingest.h"
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
@@ -29,61 +29,33 @@ class ForceService {
   ForceService(ServiceRuntime& rt, const hil::rig::InjectedDelay& delay)
       : rt_(rt),
         delay_(delay),
+        shell_(rt),
         cascade_(rt.scenario().controller.uses_cascade()),
-        guard_(rt.scenario().controller.gains),
-        inbox_(guard_),
-        gate_(rt.scenario().controller.uses_tuner() && rt.rig().mode == hil::rig::TimingMode::lockstep,
-              static_cast<std::int64_t>(rt.rig().timing.gains_timeout_s * 1e9)),
         state_r_(rt.reader<Topic::plant_state>()),
-        gains_r_(rt.reader<Topic::gains>()),
         demand_w_(rt.writer<Topic::force_demand>()) {
     if (cascade_) {
       force_.emplace(rt.scenario().controller.control.force);
       force_->reset();
     }
-    waiter_.add(state_r_);
-    waiter_.add(gains_r_);
-    rt_.watch_commands(waiter_);
+    shell_.waiter().add(state_r_);
     rt_.on_report([this] { report(); });
   }
 
   int run() {
-    rt_.announce_ready();
-    rt_.enter_realtime();
-    while (rt_.running()) {
-      take_inputs();
-      if (hil::rig::aligned(join_, state_)) {
-        bool timed_out = false;
-        const std::uint64_t k = state_.seq();
-        if (gate_.ready(k, inbox_, hil::rig::monotonic_ns(), timed_out)) {
-          if (timed_out) ++gains_timeouts_;
-          step();
-          rt_.housekeeping();
-          continue;
-        }
-        waiter_.wait(std::chrono::nanoseconds(std::min<std::int64_t>(gate_.remaining_ns(hil::rig::monotonic_ns()),
-                                                                     10'000'000)));
-      } else {
-        waiter_.wait(std::chrono::milliseconds(100));
-      }
-      rt_.housekeeping();
-    }
-    return 0;
+    return shell_.run([this] { take_inputs(); },
+                      [this]() -> std::optional<std::uint64_t> {
+                        if (!hil::rig::aligned(shell_.join(), state_)) return std::nullopt;
+                        return state_.seq();
+                      },
+                      [this] { step(); });
   }
 
  private:
   void take_inputs() noexcept {
-    while (gains_r_.take(gains_idl_)) {
-      tr::from_idl(gains_idl_, gains_);
-      inbox_.push(gains_);
-    }
     while (state_r_.take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      state_.offer(state_in_, cursor_, join_);
+      state_.offer(state_in_, shell_.cursor(), shell_.join());
     }
-    auto& st = rt_.stats();
-    st.stale_inputs = join_.stale;
-    st.skipped_frames = join_.skipped;
   }
 
   void step() noexcept {
@@ -92,10 +64,7 @@ class ForceService {
     const std::uint64_t k = s.stamp.frame_seq;
     hil::ForceDemand demand;
     demand.stamp = s.stamp;
-    if (cascade_) {
-      inbox_.apply_before(k);
-      demand = force_->update(s, guard_.gains());
-    }
+    if (cascade_) demand = force_->update(s, shell_.gains_for(k));
     const hil::rig::InputFault fault = hil::rig::check_state(s);
     auto& st = rt_.stats();
     if (fault != hil::rig::InputFault::none) {
@@ -109,7 +78,7 @@ class ForceService {
     demand_w_.write(demand_idl_);
     ++st.cycles;
     st.last = s.stamp;
-    cursor_.done(k);
+    shell_.cursor().done(k);
     state_.pop();
   }
 
@@ -122,45 +91,20 @@ class ForceService {
                    reject_.last_mask != 0 ? " (" + hil::ingest::Ingest::describe_rejection(reject_.last_mask) + ")"
                                           : std::string());
     }
-    if (guard_.rejected_count() != reported_gain_rejects_) {
-      spdlog::warn("refused {} gain set(s) in total: {}", guard_.rejected_count(), guard_.last_rejection_message());
-      reported_gain_rejects_ = guard_.rejected_count();
-    }
-    if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_ || gains_timeouts_ != reported_gt_) {
-      spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped, {} steps without the "
-                   "expected gains (totals)",
-                   join_.stale, join_.skipped, gains_timeouts_);
-      reported_stale_ = join_.stale;
-      reported_skipped_ = join_.skipped;
-      reported_gt_ = gains_timeouts_;
-    }
   }
 
   ServiceRuntime& rt_;
   const hil::rig::InjectedDelay& delay_;
+  hil::rig::ControllerShell shell_;
   bool cascade_;
   std::optional<hil::control::ForceLoop> force_;
-  hil::control::GainGuard guard_;
-  hil::rig::GainsInbox inbox_;
-  hil::rig::GainsGate gate_;
   tr::Reader<hil_idl::PlantState>& state_r_;
-  tr::Reader<hil_idl::Gains>& gains_r_;
   tr::Writer<hil_idl::ForceDemand>& demand_w_;
-  tr::Waiter waiter_;
-  hil::rig::FrameCursor cursor_;
-  hil::rig::JoinCounters join_;
   hil::rig::InputQueue<hil::PlantState> state_;
   hil::PlantState state_in_;
-  hil::Gains gains_;
   hil_idl::PlantState state_idl_;
-  hil_idl::Gains gains_idl_;
   hil_idl::ForceDemand demand_idl_;
   hil::rig::RejectLog reject_{"plant_state"};
-  std::uint64_t gains_timeouts_ = 0;
-  std::uint64_t reported_gain_rejects_ = 0;
-  std::uint64_t reported_stale_ = 0;
-  std::uint64_t reported_skipped_ = 0;
-  std::uint64_t reported_gt_ = 0;
 };
 
 }  // namespace

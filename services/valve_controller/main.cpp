@@ -7,12 +7,12 @@
 //
 // Rejected input (PlantState invalid or non-finite, a non-finite demand):
 // the valve law holds its command; counted and logged once per status period.
+// The gains, the lockstep gains gate and the loop: hil::rig::ControllerShell.
 #include <spdlog/spdlog.h>
 
 #include <memory>
 #include <optional>
 
-#include "hil/control/gains.h"
 #include "hil/control/valve_loop.h"
 #include "hil/ingest/ingest.h"
 #include "hil/rig/rig.h"
@@ -30,14 +30,10 @@ class ValveService {
   ValveService(ServiceRuntime& rt, const hil::rig::InjectedDelay& delay)
       : rt_(rt),
         delay_(delay),
+        shell_(rt),
         mode_(rt.scenario().controller.mode),
-        guard_(rt.scenario().controller.gains),
-        inbox_(guard_),
-        gate_(rt.scenario().controller.uses_tuner() && rt.rig().mode == hil::rig::TimingMode::lockstep,
-              static_cast<std::int64_t>(rt.rig().timing.gains_timeout_s * 1e9)),
         state_r_(rt.reader<Topic::plant_state>()),
         demand_r_(rt.reader<Topic::force_demand>()),
-        gains_r_(rt.reader<Topic::gains>()),
         command_w_(rt.writer<Topic::valve_command>()) {
     const auto& c = rt.scenario().controller;
     if (c.uses_cascade()) {
@@ -45,53 +41,30 @@ class ValveService {
       valve_->reset();
     }
     if (mode_ == hil::config::ControllerMode::open_loop) open_loop_.emplace(c.open_loop.file);
-    waiter_.add(state_r_);
-    waiter_.add(demand_r_);
-    waiter_.add(gains_r_);
-    rt_.watch_commands(waiter_);
+    shell_.waiter().add(state_r_);
+    shell_.waiter().add(demand_r_);
     rt_.on_report([this] { report(); });
   }
 
   int run() {
-    rt_.announce_ready();
-    rt_.enter_realtime();
-    while (rt_.running()) {
-      take_inputs();
-      if (hil::rig::aligned(join_, state_, demand_)) {
-        bool timed_out = false;
-        if (gate_.ready(state_.seq(), inbox_, hil::rig::monotonic_ns(), timed_out)) {
-          if (timed_out) ++gains_timeouts_;
-          step();
-          rt_.housekeeping();
-          continue;
-        }
-        waiter_.wait(std::chrono::nanoseconds(std::min<std::int64_t>(gate_.remaining_ns(hil::rig::monotonic_ns()),
-                                                                     10'000'000)));
-      } else {
-        waiter_.wait(std::chrono::milliseconds(100));
-      }
-      rt_.housekeeping();
-    }
-    return 0;
+    return shell_.run([this] { take_inputs(); },
+                      [this]() -> std::optional<std::uint64_t> {
+                        if (!hil::rig::aligned(shell_.join(), state_, demand_)) return std::nullopt;
+                        return state_.seq();
+                      },
+                      [this] { step(); });
   }
 
  private:
   void take_inputs() noexcept {
-    while (gains_r_.take(gains_idl_)) {
-      tr::from_idl(gains_idl_, gains_);
-      inbox_.push(gains_);
-    }
     while (state_r_.take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      state_.offer(state_in_, cursor_, join_);
+      state_.offer(state_in_, shell_.cursor(), shell_.join());
     }
     while (demand_r_.take(demand_idl_)) {
       tr::from_idl(demand_idl_, demand_in_);
-      demand_.offer(demand_in_, cursor_, join_);
+      demand_.offer(demand_in_, shell_.cursor(), shell_.join());
     }
-    auto& st = rt_.stats();
-    st.stale_inputs = join_.stale;
-    st.skipped_frames = join_.skipped;
   }
 
   void step() noexcept {
@@ -102,8 +75,7 @@ class ValveService {
     hil::ValveCommand cmd;
     cmd.stamp = s.stamp;
     if (valve_) {
-      inbox_.apply_before(k);
-      cmd = valve_->update(s, d, guard_.gains());
+      cmd = valve_->update(s, d, shell_.gains_for(k));
     } else if (open_loop_) {
       cmd.i_sv_m = open_loop_->i_sv_m(s.t_s);
     }
@@ -126,7 +98,7 @@ class ValveService {
     command_w_.write(command_idl_);
     ++st.cycles;
     st.last = s.stamp;
-    cursor_.done(k);
+    shell_.cursor().done(k);
     hil::rig::pop_fronts(state_, demand_);
   }
 
@@ -139,50 +111,25 @@ class ValveService {
                    reject_.last_mask != 0 ? " (" + hil::ingest::Ingest::describe_rejection(reject_.last_mask) + ")"
                                           : std::string());
     }
-    if (guard_.rejected_count() != reported_gain_rejects_) {
-      spdlog::warn("refused {} gain set(s) in total: {}", guard_.rejected_count(), guard_.last_rejection_message());
-      reported_gain_rejects_ = guard_.rejected_count();
-    }
-    if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_ || gains_timeouts_ != reported_gt_) {
-      spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped, {} steps without the "
-                   "expected gains (totals)",
-                   join_.stale, join_.skipped, gains_timeouts_);
-      reported_stale_ = join_.stale;
-      reported_skipped_ = join_.skipped;
-      reported_gt_ = gains_timeouts_;
-    }
   }
 
   ServiceRuntime& rt_;
   const hil::rig::InjectedDelay& delay_;
+  hil::rig::ControllerShell shell_;
   hil::config::ControllerMode mode_;
   std::unique_ptr<hil::control::ValveLaw> valve_;
   std::optional<hil::sim::OpenLoopTable> open_loop_;
-  hil::control::GainGuard guard_;
-  hil::rig::GainsInbox inbox_;
-  hil::rig::GainsGate gate_;
   tr::Reader<hil_idl::PlantState>& state_r_;
   tr::Reader<hil_idl::ForceDemand>& demand_r_;
-  tr::Reader<hil_idl::Gains>& gains_r_;
   tr::Writer<hil_idl::ValveCommand>& command_w_;
-  tr::Waiter waiter_;
-  hil::rig::FrameCursor cursor_;
-  hil::rig::JoinCounters join_;
   hil::rig::InputQueue<hil::PlantState> state_;
   hil::rig::InputQueue<hil::ForceDemand> demand_;
   hil::PlantState state_in_;
   hil::ForceDemand demand_in_;
-  hil::Gains gains_;
   hil_idl::PlantState state_idl_;
   hil_idl::ForceDemand demand_idl_;
-  hil_idl::Gains gains_idl_;
   hil_idl::ValveCommand command_idl_;
   hil::rig::RejectLog reject_{"plant_state"};
-  std::uint64_t gains_timeouts_ = 0;
-  std::uint64_t reported_gain_rejects_ = 0;
-  std::uint64_t reported_stale_ = 0;
-  std::uint64_t reported_skipped_ = 0;
-  std::uint64_t reported_gt_ = 0;
 };
 
 }  // namespace

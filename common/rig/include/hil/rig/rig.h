@@ -2,6 +2,7 @@
 /// @file rig.h
 /// Everything of hil_rig.
 
+#include "hil/rig/controller_shell.h"
 #include "hil/rig/fault_injection.h"
 #include "hil/rig/frame_join.h"
 #include "hil/rig/inputs.h"
