@@ -74,16 +74,7 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
   return std::max(1, static_cast<int>(std::ceil(dt_s / params_.integrator.max_step_s - 1e-9)));
 }
 
-void QuarterCarPlant::project_onto_limits() {
-  x_[kXsp] = std::clamp(x_[kXsp], -coeff_.stroke, coeff_.stroke);
-  if (coeff_.actuator_active) {
-    x_[kFa] = std::clamp(x_[kFa], -coeff_.force_limit, coeff_.force_limit);
-  } else {
-    x_[kFa] = 0.0;
-  }
-  if (coeff_.backlash_enabled) x_v_ = play_output(x_v_, x_[kXsp], coeff_.play_half_width);
-  else x_v_ = x_[kXsp];
-}
+void QuarterCarPlant::project_onto_limits() { detail::project_onto_limits(coeff_, x_, x_v_); }
 
 void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t_s_ + dt_s); }
 
@@ -97,6 +88,10 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   const double half_h = 0.5 * h;
   const double sixth_h = h / 6.0;
   const double t_begin = t_s_;
+  // Locals, so the compiler need not assume the state's stores alias the coefficients.
+  const PlantCoefficients& c = coeff_;
+  PlantVector x = x_;
+  double x_v = x_v_;
   road::RoadPoint r0 = road_->sample(t_s_);
   for (int k = 0; k < n; ++k) {
     // Time from the step's start, not accumulated, so lockstep and sim agree bit for bit.
@@ -105,14 +100,16 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
     const road::RoadPoint rm = road_->sample(t0 + half_h);
     const road::RoadPoint r1 = road_->sample(t1);
     // Classic RK4; the play memory x_v_ is frozen within the sub-step.
-    const PlantVector k1 = detail::plant_derivative_clipped(coeff_, x_, i_sv, r0, x_v_);
-    const PlantVector k2 = detail::plant_derivative_clipped(coeff_, x_ + half_h * k1, i_sv, rm, x_v_);
-    const PlantVector k3 = detail::plant_derivative_clipped(coeff_, x_ + half_h * k2, i_sv, rm, x_v_);
-    const PlantVector k4 = detail::plant_derivative_clipped(coeff_, x_ + h * k3, i_sv, r1, x_v_);
-    x_ += sixth_h * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    project_onto_limits();
+    const PlantVector k1 = detail::plant_derivative_clipped(c, x, i_sv, r0, x_v);
+    const PlantVector k2 = detail::plant_derivative_clipped(c, x + half_h * k1, i_sv, rm, x_v);
+    const PlantVector k3 = detail::plant_derivative_clipped(c, x + half_h * k2, i_sv, rm, x_v);
+    const PlantVector k4 = detail::plant_derivative_clipped(c, x + h * k3, i_sv, r1, x_v);
+    x += sixth_h * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    detail::project_onto_limits(c, x, x_v);
     r0 = r1;
   }
+  x_ = x;
+  x_v_ = x_v;
   t_s_ = t_end_s;
 }
 

@@ -78,8 +78,6 @@ struct PlantCoefficients {
 
 namespace detail {
 
-constexpr double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 /// A rate that would push a state beyond a one-sided limit is cut to zero.
 constexpr double stop_at_limits(double value, double rate, double limit) {
   if (value >= limit && rate > 0.0) return 0.0;
@@ -132,13 +130,24 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
   // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
   if (c.actuator_active) {
     const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x[kXsp], c.play_half_width) : x[kXsp];
-    const double pressure_margin_pa = std::max(0.0, c.P_s - sgn(x_v) * f_a * c.inv_A_p);
+    // sgn(x_v) f_a as a selection, not a product: the same value, one multiply
+    // less on the chain from f_a through the square root back to ḟ_a.
+    const double f_a_signed = x_v > 0.0 ? f_a : (x_v < 0.0 ? -f_a : 0.0);
+    const double pressure_margin_pa = std::max(0.0, c.P_s - f_a_signed * c.inv_A_p);
     const double df_a = -c.alpha_A_p2 * susp_vel - c.beta * f_a + c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
     dx[kFa] = stop_at_limits(f_a, df_a, c.force_limit);
   } else {
     dx[kFa] = 0.0;
   }
   return dx;
+}
+
+/// After each sub-step: x_sp onto the end stops, f_a onto ±P_s A_p (or 0 when
+/// passive), and the play memory x_v moved with the new x_sp.
+[[gnu::always_inline]] inline void project_onto_limits(const PlantCoefficients& c, PlantVector& x, double& x_v) {
+  x[kXsp] = std::clamp(x[kXsp], -c.stroke, c.stroke);
+  x[kFa] = c.actuator_active ? std::clamp(x[kFa], -c.force_limit, c.force_limit) : 0.0;
+  x_v = c.backlash_enabled ? play_output(x_v, x[kXsp], c.play_half_width) : x[kXsp];
 }
 
 }  // namespace detail
