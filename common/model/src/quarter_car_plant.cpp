@@ -57,15 +57,17 @@ void QuarterCarPlant::reset(double t0_s) {
   x_v_ = 0.0;
   t_s_ = t0_s;
   i_sv_applied_m_ = 0.0;
+  road_now_ = road_->sample(t0_s);
   if (params_.road_filter.enabled) {
     // Start the filter on the road, at rest, so a road that starts away from 0 has no transient.
-    x_[kZrf] = road_->sample(t0_s).z_r_m;
+    x_[kZrf] = road_now_.z_r_m;
   }
 }
 
 void QuarterCarPlant::set_state(const PlantVector& x, double t_s) {
   x_ = x;
   t_s_ = t_s;
+  road_now_ = road_->sample(t_s);
   x_v_ = x_[kXsp];
   project_onto_limits();
 }
@@ -74,7 +76,11 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
   return std::max(1, static_cast<int>(std::ceil(dt_s / params_.integrator.max_step_s - 1e-9)));
 }
 
-void QuarterCarPlant::project_onto_limits() { detail::project_onto_limits(coeff_, x_, x_v_); }
+void QuarterCarPlant::project_onto_limits() {
+  detail::PlantScalars x = detail::PlantScalars::from(x_);
+  detail::project_onto_limits(coeff_, x, x_v_);
+  x_ = x.to_vector();
+}
 
 void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t_s_ + dt_s); }
 
@@ -90,9 +96,9 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   const double t_begin = t_s_;
   // Locals, so the compiler need not assume the state's stores alias the coefficients.
   const PlantCoefficients& c = coeff_;
-  PlantVector x = x_;
+  detail::PlantScalars x = detail::PlantScalars::from(x_);
   double x_v = x_v_;
-  road::RoadPoint r0 = road_->sample(t_s_);
+  road::RoadPoint r0 = road_now_;
   for (int k = 0; k < n; ++k) {
     // Time from the step's start, not accumulated, so lockstep and sim agree bit for bit.
     const double t0 = t_begin + h * k;
@@ -100,21 +106,22 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
     const road::RoadPoint rm = road_->sample(t0 + half_h);
     const road::RoadPoint r1 = road_->sample(t1);
     // Classic RK4; the play memory x_v_ is frozen within the sub-step.
-    const PlantVector k1 = detail::plant_derivative_clipped(c, x, i_sv, r0, x_v);
-    const PlantVector k2 = detail::plant_derivative_clipped(c, x + half_h * k1, i_sv, rm, x_v);
-    const PlantVector k3 = detail::plant_derivative_clipped(c, x + half_h * k2, i_sv, rm, x_v);
-    const PlantVector k4 = detail::plant_derivative_clipped(c, x + h * k3, i_sv, r1, x_v);
-    x += sixth_h * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    const detail::PlantScalars k1 = detail::plant_rates(c, x, i_sv, r0, x_v);
+    const detail::PlantScalars k2 = detail::plant_rates(c, detail::stage_point(x, half_h, k1), i_sv, rm, x_v);
+    const detail::PlantScalars k3 = detail::plant_rates(c, detail::stage_point(x, half_h, k2), i_sv, rm, x_v);
+    const detail::PlantScalars k4 = detail::plant_rates(c, detail::stage_point(x, h, k3), i_sv, r1, x_v);
+    detail::rk4_update(x, sixth_h, k1, k2, k3, k4);
     detail::project_onto_limits(c, x, x_v);
     r0 = r1;
   }
-  x_ = x;
+  x_ = x.to_vector();
   x_v_ = x_v;
   t_s_ = t_end_s;
+  road_now_ = r0;
 }
 
 PlantTruth QuarterCarPlant::truth() const {
-  const road::RoadPoint raw = road_->sample(t_s_);
+  const road::RoadPoint& raw = road_now_;
   const PlantVector dx = plant_derivative(coeff_, x_, i_sv_applied_m_, raw, x_v_);
   const EffectiveRoad road = effective_road(params_, x_, raw);
   const VehicleParams& v = params_.vehicle;

@@ -78,6 +78,48 @@ struct PlantCoefficients {
 
 namespace detail {
 
+/// The state, or its rate, as named scalars in PlantVector order. The
+/// integrator works on these: eight plain doubles stay in registers through
+/// the four RK4 stages instead of round-tripping through memory, which is
+/// most of the sub-step's latency (the f_a → sqrt → ḟ_a chain of eq. 4 is
+/// serial through the stages).
+struct PlantScalars {
+  double z_s, dz_s, z_u, dz_u, f_a, x_sp, z_rf, dz_rf;
+
+  static PlantScalars from(const PlantVector& v) {
+    return {v[kZs], v[kDzs], v[kZu], v[kDzu], v[kFa], v[kXsp], v[kZrf], v[kDzrf]};
+  }
+  PlantVector to_vector() const {
+    PlantVector v;
+    v << z_s, dz_s, z_u, dz_u, f_a, x_sp, z_rf, dz_rf;
+    return v;
+  }
+};
+
+/// x + a·k component-wise: an RK4 stage point.
+[[gnu::always_inline]] inline PlantScalars stage_point(const PlantScalars& x, double a, const PlantScalars& k) {
+  return {x.z_s + a * k.z_s,   x.dz_s + a * k.dz_s, x.z_u + a * k.z_u,   x.dz_u + a * k.dz_u,
+          x.f_a + a * k.f_a,   x.x_sp + a * k.x_sp, x.z_rf + a * k.z_rf, x.dz_rf + a * k.dz_rf};
+}
+
+/// x += (h/6)(k1 + 2 k2 + 2 k3 + k4) component-wise (classic RK4; the
+/// operations in the order Eigen evaluated them before, so results are unchanged).
+[[gnu::always_inline]] inline void rk4_update(PlantScalars& x, double sixth_h, const PlantScalars& k1,
+                                              const PlantScalars& k2, const PlantScalars& k3,
+                                              const PlantScalars& k4) {
+  const auto step = [&](double& xi, double a, double b, double c, double d) {
+    xi += sixth_h * (a + 2.0 * b + 2.0 * c + d);
+  };
+  step(x.z_s, k1.z_s, k2.z_s, k3.z_s, k4.z_s);
+  step(x.dz_s, k1.dz_s, k2.dz_s, k3.dz_s, k4.dz_s);
+  step(x.z_u, k1.z_u, k2.z_u, k3.z_u, k4.z_u);
+  step(x.dz_u, k1.dz_u, k2.dz_u, k3.dz_u, k4.dz_u);
+  step(x.f_a, k1.f_a, k2.f_a, k3.f_a, k4.f_a);
+  step(x.x_sp, k1.x_sp, k2.x_sp, k3.x_sp, k4.x_sp);
+  step(x.z_rf, k1.z_rf, k2.z_rf, k3.z_rf, k4.z_rf);
+  step(x.dz_rf, k1.dz_rf, k2.dz_rf, k3.dz_rf, k4.dz_rf);
+}
+
 /// A rate that would push a state beyond a one-sided limit is cut to zero.
 constexpr double stop_at_limits(double value, double rate, double limit) {
   if (value >= limit && rate > 0.0) return 0.0;
@@ -88,66 +130,56 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 /// The right-hand side with the valve command already clipped to the stroke
 /// (i_sv_clipped_m = clamp(i_sv, ±stroke), constant over a sub-step, so the
 /// integrator clips once per advance). Inline: the integrator calls it four
-/// times per RK4 sub-step and the call overhead and the by-value return are
-/// otherwise a large share of its cost.
-[[gnu::always_inline]] inline PlantVector plant_derivative_clipped(const PlantCoefficients& c,
-                                                                  const PlantVector& x,
-                                                                  double i_sv_clipped_m,
-                                                                  const road::RoadPoint& road_raw,
-                                                                  double x_v_anchor) {
-  PlantVector dx;
+/// times per RK4 sub-step.
+[[gnu::always_inline]] inline PlantScalars plant_rates(const PlantCoefficients& c, const PlantScalars& x,
+                                                       double i_sv_clipped_m, const road::RoadPoint& road_raw,
+                                                       double x_v_anchor) {
+  PlantScalars dx{};
 
   // Road filter (critically damped second order), driven by the raw road.
   double z_r_m = road_raw.z_r_m;
   double dz_r_mps = road_raw.dz_r_mps;
   if (c.filter_enabled) {
-    dx[kZrf] = x[kDzrf];
-    dx[kDzrf] = c.filter_w2 * (road_raw.z_r_m - x[kZrf]) - c.two_filter_w * x[kDzrf];
-    z_r_m = x[kZrf];
-    dz_r_mps = x[kDzrf];
-  } else {
-    dx[kZrf] = 0.0;
-    dx[kDzrf] = 0.0;
+    dx.z_rf = x.dz_rf;
+    dx.dz_rf = c.filter_w2 * (road_raw.z_r_m - x.z_rf) - c.two_filter_w * x.dz_rf;
+    z_r_m = x.z_rf;
+    dz_r_mps = x.dz_rf;
   }
 
-  const double f_a = c.actuator_active ? x[kFa] : 0.0;
-  const double susp_vel = x[kDzs] - x[kDzu];
+  const double f_a = c.actuator_active ? x.f_a : 0.0;
+  const double susp_vel = x.dz_s - x.dz_u;
 
   if (!c.hold_mechanics) {
-    const double f_susp = c.b_s * susp_vel + c.k_s * (x[kZs] - x[kZu]);
-    const double f_tyre = c.b_t * (dz_r_mps - x[kDzu]) + c.k_t * (z_r_m - x[kZu]);
-    dx[kZs] = x[kDzs];
-    dx[kDzs] = (-f_susp + f_a) * c.inv_m_s;                 // (1)
-    dx[kZu] = x[kDzu];
-    dx[kDzu] = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
-  } else {
-    dx[kZs] = dx[kDzs] = dx[kZu] = dx[kDzu] = 0.0;
+    const double f_susp = c.b_s * susp_vel + c.k_s * (x.z_s - x.z_u);
+    const double f_tyre = c.b_t * (dz_r_mps - x.dz_u) + c.k_t * (z_r_m - x.z_u);
+    dx.z_s = x.dz_s;
+    dx.dz_s = (-f_susp + f_a) * c.inv_m_s;                 // (1)
+    dx.z_u = x.dz_u;
+    dx.dz_u = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
   }
 
   // Servo valve (3), end stops.
-  dx[kXsp] = stop_at_limits(x[kXsp], (i_sv_clipped_m - x[kXsp]) * c.inv_tau, c.stroke);
+  dx.x_sp = stop_at_limits(x.x_sp, (i_sv_clipped_m - x.x_sp) * c.inv_tau, c.stroke);
 
   // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
   if (c.actuator_active) {
-    const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x[kXsp], c.play_half_width) : x[kXsp];
+    const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x.x_sp, c.play_half_width) : x.x_sp;
     // sgn(x_v) f_a as a selection, not a product: the same value, one multiply
     // less on the chain from f_a through the square root back to ḟ_a.
     const double f_a_signed = x_v > 0.0 ? f_a : (x_v < 0.0 ? -f_a : 0.0);
     const double pressure_margin_pa = std::max(0.0, c.P_s - f_a_signed * c.inv_A_p);
     const double df_a = -c.alpha_A_p2 * susp_vel - c.beta * f_a + c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
-    dx[kFa] = stop_at_limits(f_a, df_a, c.force_limit);
-  } else {
-    dx[kFa] = 0.0;
+    dx.f_a = stop_at_limits(f_a, df_a, c.force_limit);
   }
   return dx;
 }
 
 /// After each sub-step: x_sp onto the end stops, f_a onto ±P_s A_p (or 0 when
 /// passive), and the play memory x_v moved with the new x_sp.
-[[gnu::always_inline]] inline void project_onto_limits(const PlantCoefficients& c, PlantVector& x, double& x_v) {
-  x[kXsp] = std::clamp(x[kXsp], -c.stroke, c.stroke);
-  x[kFa] = c.actuator_active ? std::clamp(x[kFa], -c.force_limit, c.force_limit) : 0.0;
-  x_v = c.backlash_enabled ? play_output(x_v, x[kXsp], c.play_half_width) : x[kXsp];
+[[gnu::always_inline]] inline void project_onto_limits(const PlantCoefficients& c, PlantScalars& x, double& x_v) {
+  x.x_sp = std::clamp(x.x_sp, -c.stroke, c.stroke);
+  x.f_a = c.actuator_active ? std::clamp(x.f_a, -c.force_limit, c.force_limit) : 0.0;
+  x_v = c.backlash_enabled ? play_output(x_v, x.x_sp, c.play_half_width) : x.x_sp;
 }
 
 }  // namespace detail
@@ -155,7 +187,8 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 /// Right-hand side of the plant ODE. Pure: no state besides its arguments.
 inline PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
                                     const road::RoadPoint& road_raw, double x_v_anchor) {
-  return detail::plant_derivative_clipped(c, x, std::clamp(i_sv_m, -c.stroke, c.stroke), road_raw, x_v_anchor);
+  const double i_sv_clipped_m = std::clamp(i_sv_m, -c.stroke, c.stroke);
+  return detail::plant_rates(c, detail::PlantScalars::from(x), i_sv_clipped_m, road_raw, x_v_anchor).to_vector();
 }
 
 /// Same, from the parameters (builds the coefficients: for tests and tools).
@@ -209,6 +242,7 @@ class QuarterCarPlant {
   PlantVector x_ = PlantVector::Zero();
   double x_v_ = 0.0;          ///< play operator memory (output at the last sub-step boundary)
   double t_s_ = 0.0;
+  road::RoadPoint road_now_;  ///< road_->sample(t_s_), kept from the last sub-step
   double i_sv_applied_m_ = 0.0;
 };
 
