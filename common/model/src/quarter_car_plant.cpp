@@ -78,18 +78,25 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
 
 void QuarterCarPlant::project_onto_limits() {
   detail::PlantScalars x = detail::PlantScalars::from(x_);
-  detail::project_onto_limits(coeff_, x, x_v_);
+  detail::with_layout(coeff_.actuator_active, coeff_.filter_enabled,
+                      [&](auto layout) { detail::project_onto_limits<decltype(layout)>(coeff_, x, x_v_); });
   x_ = x.to_vector();
 }
 
 void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t_s_ + dt_s); }
 
 void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
-  const double dt_s = t_end_s - t_s_;
   i_sv_applied_m_ = i_sv_m;
   // Eq. (3)'s command clipped to the stroke once: it is held over the whole advance.
   const double i_sv = std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
-  const int n = substeps_for(dt_s);
+  const int n = substeps_for(t_end_s - t_s_);
+  detail::with_layout(coeff_.actuator_active, coeff_.filter_enabled,
+                      [&](auto layout) { integrate<decltype(layout)>(i_sv, t_end_s, n); });
+}
+
+template <class Layout>
+void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
+  const double dt_s = t_end_s - t_s_;
   const double h = dt_s / n;
   const double half_h = 0.5 * h;
   const double sixth_h = h / 6.0;
@@ -105,13 +112,13 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
     const double t1 = (k + 1 == n) ? t_end_s : t_begin + h * (k + 1);
     const road::RoadPoint rm = road_->sample(t0 + half_h);
     const road::RoadPoint r1 = road_->sample(t1);
-    // Classic RK4; the play memory x_v_ is frozen within the sub-step.
-    const detail::PlantScalars k1 = detail::plant_rates(c, x, i_sv, r0, x_v);
-    const detail::PlantScalars k2 = detail::plant_rates(c, detail::stage_point(x, half_h, k1), i_sv, rm, x_v);
-    const detail::PlantScalars k3 = detail::plant_rates(c, detail::stage_point(x, half_h, k2), i_sv, rm, x_v);
-    const detail::PlantScalars k4 = detail::plant_rates(c, detail::stage_point(x, h, k3), i_sv, r1, x_v);
-    detail::rk4_update(x, sixth_h, k1, k2, k3, k4);
-    detail::project_onto_limits(c, x, x_v);
+    // Classic RK4; the play memory x_v is frozen within the sub-step.
+    const detail::PlantScalars k1 = detail::plant_rates<Layout>(c, x, i_sv, r0, x_v);
+    const detail::PlantScalars k2 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, half_h, k1), i_sv, rm, x_v);
+    const detail::PlantScalars k3 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, half_h, k2), i_sv, rm, x_v);
+    const detail::PlantScalars k4 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, h, k3), i_sv, r1, x_v);
+    detail::rk4_update<Layout>(x, sixth_h, k1, k2, k3, k4);
+    detail::project_onto_limits<Layout>(c, x, x_v);
     r0 = r1;
   }
   x_ = x.to_vector();

@@ -96,14 +96,46 @@ struct PlantScalars {
   }
 };
 
-/// x + a·k component-wise: an RK4 stage point.
+/// Which optional parts of the model a run integrates (PlantParams::actuator_active,
+/// road_filter.enabled), as template arguments of the integrator: the states a
+/// switched-off part leaves constant (f_a ≡ 0; z_rf, ż_rf unused) then cost
+/// nothing in the stages, and the switches no branch per stage.
+template <bool kActuator, bool kFilter>
+struct PlantLayout {
+  static constexpr bool actuator = kActuator;
+  static constexpr bool filter = kFilter;
+};
+
+/// Calls f(PlantLayout<...>{}) for the layout of `c`.
+template <class F>
+[[gnu::always_inline]] inline decltype(auto) with_layout(bool actuator_active, bool filter_enabled, F&& f) {
+  if (actuator_active) {
+    return filter_enabled ? f(PlantLayout<true, true>{}) : f(PlantLayout<true, false>{});
+  }
+  return filter_enabled ? f(PlantLayout<false, true>{}) : f(PlantLayout<false, false>{});
+}
+
+/// x + a·k component-wise: an RK4 stage point. States the layout leaves
+/// constant (rate 0) are copied: x + a·0 = x.
+template <class Layout>
 [[gnu::always_inline]] inline PlantScalars stage_point(const PlantScalars& x, double a, const PlantScalars& k) {
-  return {x.z_s + a * k.z_s,   x.dz_s + a * k.dz_s, x.z_u + a * k.z_u,   x.dz_u + a * k.dz_u,
-          x.f_a + a * k.f_a,   x.x_sp + a * k.x_sp, x.z_rf + a * k.z_rf, x.dz_rf + a * k.dz_rf};
+  PlantScalars s = x;
+  s.z_s += a * k.z_s;
+  s.dz_s += a * k.dz_s;
+  s.z_u += a * k.z_u;
+  s.dz_u += a * k.dz_u;
+  if constexpr (Layout::actuator) s.f_a += a * k.f_a;
+  s.x_sp += a * k.x_sp;
+  if constexpr (Layout::filter) {
+    s.z_rf += a * k.z_rf;
+    s.dz_rf += a * k.dz_rf;
+  }
+  return s;
 }
 
 /// x += (h/6)(k1 + 2 k2 + 2 k3 + k4) component-wise (classic RK4; the
 /// operations in the order Eigen evaluated them before, so results are unchanged).
+template <class Layout>
 [[gnu::always_inline]] inline void rk4_update(PlantScalars& x, double sixth_h, const PlantScalars& k1,
                                               const PlantScalars& k2, const PlantScalars& k3,
                                               const PlantScalars& k4) {
@@ -114,10 +146,12 @@ struct PlantScalars {
   step(x.dz_s, k1.dz_s, k2.dz_s, k3.dz_s, k4.dz_s);
   step(x.z_u, k1.z_u, k2.z_u, k3.z_u, k4.z_u);
   step(x.dz_u, k1.dz_u, k2.dz_u, k3.dz_u, k4.dz_u);
-  step(x.f_a, k1.f_a, k2.f_a, k3.f_a, k4.f_a);
+  if constexpr (Layout::actuator) step(x.f_a, k1.f_a, k2.f_a, k3.f_a, k4.f_a);
   step(x.x_sp, k1.x_sp, k2.x_sp, k3.x_sp, k4.x_sp);
-  step(x.z_rf, k1.z_rf, k2.z_rf, k3.z_rf, k4.z_rf);
-  step(x.dz_rf, k1.dz_rf, k2.dz_rf, k3.dz_rf, k4.dz_rf);
+  if constexpr (Layout::filter) {
+    step(x.z_rf, k1.z_rf, k2.z_rf, k3.z_rf, k4.z_rf);
+    step(x.dz_rf, k1.dz_rf, k2.dz_rf, k3.dz_rf, k4.dz_rf);
+  }
 }
 
 /// A rate that would push a state beyond a one-sided limit is cut to zero.
@@ -131,6 +165,7 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 /// (i_sv_clipped_m = clamp(i_sv, ±stroke), constant over a sub-step, so the
 /// integrator clips once per advance). Inline: the integrator calls it four
 /// times per RK4 sub-step.
+template <class Layout>
 [[gnu::always_inline]] inline PlantScalars plant_rates(const PlantCoefficients& c, const PlantScalars& x,
                                                        double i_sv_clipped_m, const road::RoadPoint& road_raw,
                                                        double x_v_anchor) {
@@ -139,14 +174,14 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
   // Road filter (critically damped second order), driven by the raw road.
   double z_r_m = road_raw.z_r_m;
   double dz_r_mps = road_raw.dz_r_mps;
-  if (c.filter_enabled) {
+  if constexpr (Layout::filter) {
     dx.z_rf = x.dz_rf;
     dx.dz_rf = c.filter_w2 * (road_raw.z_r_m - x.z_rf) - c.two_filter_w * x.dz_rf;
     z_r_m = x.z_rf;
     dz_r_mps = x.dz_rf;
   }
 
-  const double f_a = c.actuator_active ? x.f_a : 0.0;
+  const double f_a = Layout::actuator ? x.f_a : 0.0;
   const double susp_vel = x.dz_s - x.dz_u;
 
   if (!c.hold_mechanics) {
@@ -162,7 +197,7 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
   dx.x_sp = stop_at_limits(x.x_sp, (i_sv_clipped_m - x.x_sp) * c.inv_tau, c.stroke);
 
   // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
-  if (c.actuator_active) {
+  if constexpr (Layout::actuator) {
     const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x.x_sp, c.play_half_width) : x.x_sp;
     // sgn(x_v) f_a as a selection, not a product: the same value, one multiply
     // less on the chain from f_a through the square root back to ḟ_a.
@@ -176,9 +211,10 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 
 /// After each sub-step: x_sp onto the end stops, f_a onto ±P_s A_p (or 0 when
 /// passive), and the play memory x_v moved with the new x_sp.
+template <class Layout>
 [[gnu::always_inline]] inline void project_onto_limits(const PlantCoefficients& c, PlantScalars& x, double& x_v) {
   x.x_sp = std::clamp(x.x_sp, -c.stroke, c.stroke);
-  x.f_a = c.actuator_active ? std::clamp(x.f_a, -c.force_limit, c.force_limit) : 0.0;
+  x.f_a = Layout::actuator ? std::clamp(x.f_a, -c.force_limit, c.force_limit) : 0.0;
   x_v = c.backlash_enabled ? play_output(x_v, x.x_sp, c.play_half_width) : x.x_sp;
 }
 
@@ -188,7 +224,10 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 inline PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
                                     const road::RoadPoint& road_raw, double x_v_anchor) {
   const double i_sv_clipped_m = std::clamp(i_sv_m, -c.stroke, c.stroke);
-  return detail::plant_rates(c, detail::PlantScalars::from(x), i_sv_clipped_m, road_raw, x_v_anchor).to_vector();
+  return detail::with_layout(c.actuator_active, c.filter_enabled, [&](auto layout) {
+    return detail::plant_rates<decltype(layout)>(c, detail::PlantScalars::from(x), i_sv_clipped_m, road_raw,
+                                                 x_v_anchor).to_vector();
+  });
 }
 
 /// Same, from the parameters (builds the coefficients: for tests and tools).
@@ -235,6 +274,9 @@ class QuarterCarPlant {
 
  private:
   void project_onto_limits();
+  /// advance_to's sub-steps for one PlantLayout.
+  template <class Layout>
+  void integrate(double i_sv_clipped_m, double t_end_s, int substeps);
 
   PlantParams params_;
   PlantCoefficients coeff_;
