@@ -78,8 +78,7 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
 
 void QuarterCarPlant::project_onto_limits() {
   detail::PlantScalars x = detail::PlantScalars::from(x_);
-  detail::with_layout(coeff_.actuator_active, coeff_.filter_enabled,
-                      [&](auto layout) { detail::project_onto_limits<decltype(layout)>(coeff_, x, x_v_); });
+  detail::with_layout(coeff_, [&](auto layout) { detail::project_onto_limits<decltype(layout)>(coeff_, x, x_v_); });
   x_ = x.to_vector();
 }
 
@@ -90,8 +89,7 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   // Eq. (3)'s command clipped to the stroke once: it is held over the whole advance.
   const double i_sv = std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
   const int n = substeps_for(t_end_s - t_s_);
-  detail::with_layout(coeff_.actuator_active, coeff_.filter_enabled,
-                      [&](auto layout) { integrate<decltype(layout)>(i_sv, t_end_s, n); });
+  detail::with_layout(coeff_, [&](auto layout) { integrate<decltype(layout)>(i_sv, t_end_s, n); });
 }
 
 template <class Layout>

@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "hil/core/signals.h"
 #include "hil/model/plant_params.h"
@@ -96,23 +97,29 @@ struct PlantScalars {
   }
 };
 
-/// Which optional parts of the model a run integrates (PlantParams::actuator_active,
-/// road_filter.enabled), as template arguments of the integrator: the states a
-/// switched-off part leaves constant (f_a ≡ 0; z_rf, ż_rf unused) then cost
-/// nothing in the stages, and the switches no branch per stage.
-template <bool kActuator, bool kFilter>
+/// Which parts of the model a run integrates (PlantParams::actuator_active,
+/// road_filter.enabled, !hold_mechanics), as template arguments of the
+/// integrator: the states a switched-off part leaves constant (f_a ≡ 0;
+/// z_rf, ż_rf unused; body and wheel held) then cost nothing in the stages,
+/// and the switches no branch per stage.
+template <bool kActuator, bool kFilter, bool kMechanics = true>
 struct PlantLayout {
   static constexpr bool actuator = kActuator;
   static constexpr bool filter = kFilter;
+  static constexpr bool mechanics = kMechanics;
 };
 
-/// Calls f(PlantLayout<...>{}) for the layout of `c`.
+/// Calls f(PlantLayout<...>{}) for the switches of `c`.
 template <class F>
-[[gnu::always_inline]] inline decltype(auto) with_layout(bool actuator_active, bool filter_enabled, F&& f) {
-  if (actuator_active) {
-    return filter_enabled ? f(PlantLayout<true, true>{}) : f(PlantLayout<true, false>{});
-  }
-  return filter_enabled ? f(PlantLayout<false, true>{}) : f(PlantLayout<false, false>{});
+[[gnu::always_inline]] inline decltype(auto) with_layout(const PlantCoefficients& c, F&& f) {
+  const auto with_filter = [&](auto actuator, auto mechanics) -> decltype(auto) {
+    return c.filter_enabled ? f(PlantLayout<actuator(), true, mechanics()>{})
+                            : f(PlantLayout<actuator(), false, mechanics()>{});
+  };
+  const auto with_actuator = [&](auto mechanics) -> decltype(auto) {
+    return c.actuator_active ? with_filter(std::true_type{}, mechanics) : with_filter(std::false_type{}, mechanics);
+  };
+  return c.hold_mechanics ? with_actuator(std::false_type{}) : with_actuator(std::true_type{});
 }
 
 /// x + a·k component-wise: an RK4 stage point. States the layout leaves
@@ -120,10 +127,12 @@ template <class F>
 template <class Layout>
 [[gnu::always_inline]] inline PlantScalars stage_point(const PlantScalars& x, double a, const PlantScalars& k) {
   PlantScalars s = x;
-  s.z_s += a * k.z_s;
-  s.dz_s += a * k.dz_s;
-  s.z_u += a * k.z_u;
-  s.dz_u += a * k.dz_u;
+  if constexpr (Layout::mechanics) {
+    s.z_s += a * k.z_s;
+    s.dz_s += a * k.dz_s;
+    s.z_u += a * k.z_u;
+    s.dz_u += a * k.dz_u;
+  }
   if constexpr (Layout::actuator) s.f_a += a * k.f_a;
   s.x_sp += a * k.x_sp;
   if constexpr (Layout::filter) {
@@ -142,10 +151,12 @@ template <class Layout>
   const auto step = [&](double& xi, double a, double b, double c, double d) {
     xi += sixth_h * (a + 2.0 * b + 2.0 * c + d);
   };
-  step(x.z_s, k1.z_s, k2.z_s, k3.z_s, k4.z_s);
-  step(x.dz_s, k1.dz_s, k2.dz_s, k3.dz_s, k4.dz_s);
-  step(x.z_u, k1.z_u, k2.z_u, k3.z_u, k4.z_u);
-  step(x.dz_u, k1.dz_u, k2.dz_u, k3.dz_u, k4.dz_u);
+  if constexpr (Layout::mechanics) {
+    step(x.z_s, k1.z_s, k2.z_s, k3.z_s, k4.z_s);
+    step(x.dz_s, k1.dz_s, k2.dz_s, k3.dz_s, k4.dz_s);
+    step(x.z_u, k1.z_u, k2.z_u, k3.z_u, k4.z_u);
+    step(x.dz_u, k1.dz_u, k2.dz_u, k3.dz_u, k4.dz_u);
+  }
   if constexpr (Layout::actuator) step(x.f_a, k1.f_a, k2.f_a, k3.f_a, k4.f_a);
   step(x.x_sp, k1.x_sp, k2.x_sp, k3.x_sp, k4.x_sp);
   if constexpr (Layout::filter) {
@@ -184,7 +195,7 @@ template <class Layout>
   const double f_a = Layout::actuator ? x.f_a : 0.0;
   const double susp_vel = x.dz_s - x.dz_u;
 
-  if (!c.hold_mechanics) {
+  if constexpr (Layout::mechanics) {
     const double f_susp = c.b_s * susp_vel + c.k_s * (x.z_s - x.z_u);
     const double f_tyre = c.b_t * (dz_r_mps - x.dz_u) + c.k_t * (z_r_m - x.z_u);
     dx.z_s = x.dz_s;
@@ -224,7 +235,7 @@ template <class Layout>
 inline PlantVector plant_derivative(const PlantCoefficients& c, const PlantVector& x, double i_sv_m,
                                     const road::RoadPoint& road_raw, double x_v_anchor) {
   const double i_sv_clipped_m = std::clamp(i_sv_m, -c.stroke, c.stroke);
-  return detail::with_layout(c.actuator_active, c.filter_enabled, [&](auto layout) {
+  return detail::with_layout(c, [&](auto layout) {
     return detail::plant_rates<decltype(layout)>(c, detail::PlantScalars::from(x), i_sv_clipped_m, road_raw,
                                                  x_v_anchor).to_vector();
   });
