@@ -37,7 +37,11 @@ std::array<double, kSensorChannelCount> truth_channels(const PlantTruth& t) {
 
 SensorModel::SensorModel(const SensorParams& params) : params_(params), rng_(params.seed) {
   throw_if_any(params_.validate(), "sensor parameters");
-  for (const ChannelCalibration& c : params_.channels) noisy_ = noisy_ || c.noise_std > 0.0;
+  identity_ = true;
+  for (const ChannelCalibration& c : params_.channels) {
+    noisy_ = noisy_ || c.noise_std > 0.0;
+    identity_ = identity_ && c.gain == 1.0 && c.offset == 0.0;
+  }
 }
 
 SensorFrame SensorModel::sample(const PlantTruth& truth, const FrameStamp& stamp) {
@@ -45,6 +49,10 @@ SensorFrame SensorModel::sample(const PlantTruth& truth, const FrameStamp& stamp
   frame.stamp = stamp;
   frame.t_s = truth.t_s;
   const auto si = truth_channels(truth);
+  if (!noisy_ && identity_) {
+    for (std::size_t i = 0; i < kSensorChannelCount; ++i) frame.raw[i] = si[i];
+    return frame;
+  }
   if (!noisy_) {
     // Noiseless (the default): n = 0. The only difference to drawing and
     // scaling by 0 is the sign of an exact zero (si + (±0) vs si).

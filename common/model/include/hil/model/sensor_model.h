@@ -52,6 +52,8 @@ class SensorModel {
   /// Some channel has noise_std > 0. Without noise the generator is not
   /// drawn at all (nothing depends on its sequence then).
   bool noisy_ = false;
+  /// Every channel has gain 1 and offset 0: raw = value exactly ((v − 0)/1 = v).
+  bool identity_ = false;
 };
 
 /// Values in SI units in SensorChannel order.
