@@ -39,8 +39,17 @@ OpenLoopTable::OpenLoopTable(const std::string& path) {
 double OpenLoopTable::i_sv_m(double t_s) const {
   if (t_s <= t_.front()) return v_.front();
   if (t_s >= t_.back()) return v_.back();
-  const auto it = std::upper_bound(t_.begin(), t_.end(), t_s);
-  const std::size_t i = static_cast<std::size_t>(it - t_.begin());
+  // i = first index with t_i > t_s (upper_bound), from the last query's interval when it still holds.
+  std::size_t i = hint_;
+  const auto holds = [&](std::size_t j) { return j < t_.size() && t_[j - 1] <= t_s && t_s < t_[j]; };
+  if (!holds(i)) {
+    if (holds(i + 1)) {
+      ++i;
+    } else {
+      i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t_s) - t_.begin());
+    }
+    hint_ = i;
+  }
   const double w = (t_s - t_[i - 1]) / (t_[i] - t_[i - 1]);
   return v_[i - 1] + w * (v_[i] - v_[i - 1]);
 }
