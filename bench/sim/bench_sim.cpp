@@ -1,7 +1,10 @@
 // Real-time factor of the monolithic simulator on the paper's 7 s road-1
 // scenario with 1e-4 s plant steps under a 1 kHz controller: passive, open-loop
 // actuator drive (valve + actuator integrated, no controller) and the fixed-gain
-// cascade. Counter `rt_factor` = simulated seconds per wall-clock second.
+// cascade. Counter `rt_factor` = simulated seconds per CPU second of the
+// benchmark thread (Counter::kIsRate divides by the CPU time). The "Library
+// was built as DEBUG" warning is about Debian's libbenchmark itself, not this
+// binary (RelWithDebInfo: -O2 -DNDEBUG); the timed loop is compiled here.
 // Also the bare plant step (no sensors, ingest or controllers) as the baseline
 // the full pipeline is compared with in the same run.
 #include <benchmark/benchmark.h>
