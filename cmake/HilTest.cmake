@@ -8,6 +8,8 @@ function(hil_add_gtest)
   hil_target_defaults(${T_NAME})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Header-only helpers every test may include (child_process.h).
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()

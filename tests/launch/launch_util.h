@@ -30,16 +30,23 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
 #include "hil/transport/shm.h"
 #include "hil/transport/shm_sweep.h"
 
 namespace hil::launch::test {
 
+using hil::test::bin;
+using hil::test::Process;
+using hil::test::read_file;
+using hil::test::Result;
+using hil::test::run;
+using hil::test::src;
+using hil::test::write_file;
+
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-inline std::string bin(const std::string& name) { return std::string(HIL_BIN_DIR) + "/" + name; }
-inline std::string src(const std::string& rel) { return std::string(HIL_SOURCE_DIR) + "/" + rel; }
 
 /// A fresh directory for one test.
 inline fs::path temp_dir(const std::string& name) {
@@ -49,92 +56,6 @@ inline fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-inline std::string read_file(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-/// A child process of the test: its own process group, stdout+stderr into a file.
-class Process {
- public:
-  Process(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
-    std::vector<std::string> a = args;
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::close(fd);
-  }
-  ~Process() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(-pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  pid_t pid() const { return pid_; }
-  void signal(int sig) const { ::kill(pid_, sig); }
-
-  /// Waits up to `timeout`. @return exit code (128 + N for signal N), or -1 on timeout (then killed)
-  int wait(std::chrono::milliseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    ::kill(-pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-    exited_ = true;
-    return -1;
-  }
-
-  std::string output() const { return read_file(log_); }
-
-  /// Waits until the output contains `text`. @return false on timeout or exit
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) const {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      if (output().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(50ms);
-    }
-    return false;
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-};
-
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-/// Runs a binary to completion (at most `timeout`, then killed: code -1).
-inline Result run(const std::vector<std::string>& args, const fs::path& log, std::chrono::milliseconds timeout = 90s) {
-  Process p(args, log);
-  Result r;
-  r.code = p.wait(timeout);
-  r.output = p.output();
-  return r;
-}
 
 /// PIDs the launcher reported starting ("started <name> (pid N)").
 inline std::vector<pid_t> started_pids(const std::string& output) {

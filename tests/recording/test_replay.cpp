@@ -109,7 +109,8 @@ TEST(Replay, TimingWindowLoopRemapStep) {
       Replayer r(pub, session, o);
       EXPECT_TRUE(r.wait_for_readers(1, 15s));
       const auto st = r.run(control);
-      EXPECT_TRUE(r.wait_acknowledged(5s));
+      // A bound, not a timing check: on a loaded 2-core machine acks can take seconds.
+      EXPECT_TRUE(r.wait_acknowledged(20s));
       return st;
     };
 

@@ -32,16 +32,23 @@
 #include <vector>
 
 #include "hil/recording/types.h"
+#include "child_process.h"
 #include "hil/transport/shm.h"
 #include "hil/transport/transport.h"
 
 namespace hil::recording::test {
 
+using hil::test::bin;
+using hil::test::Process;
+using hil::test::read_file;
+using hil::test::Result;
+using hil::test::run;
+using hil::test::src;
+using hil::test::write_file;
+
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-inline std::string bin(const std::string& name) { return std::string(HIL_BIN_DIR) + "/" + name; }
-inline std::string src(const std::string& rel) { return std::string(HIL_SOURCE_DIR) + "/" + rel; }
 
 inline fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("hil_test_rec_" + name + "_" + std::to_string(::getpid()));
@@ -50,106 +57,6 @@ inline fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-inline std::string read_file(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-inline void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-}
-
-/// A child process: own process group, stdout+stderr into a file.
-class Process {
- public:
-  Process(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
-    std::vector<std::string> a = args;
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      ::dup2(devnull, STDIN_FILENO);
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    ::close(fd);
-    ::close(devnull);
-  }
-  ~Process() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(-pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  pid_t pid() const { return pid_; }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  bool running() {
-    if (exited_) return false;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      exited_ = true;
-      code_ = WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
-      return false;
-    }
-    return true;
-  }
-
-  /// @return exit code (128 + N for signal N), or -1 on timeout (then killed)
-  int wait(std::chrono::milliseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      if (!running()) return code_;
-      std::this_thread::sleep_for(20ms);
-    }
-    ::kill(-pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-    exited_ = true;
-    return -1;
-  }
-
-  std::string output() const { return read_file(log_); }
-
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      if (output().find(text) != std::string::npos) return true;
-      if (!running()) return output().find(text) != std::string::npos;
-      std::this_thread::sleep_for(50ms);
-    }
-    return false;
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int code_ = -1;
-};
-
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-inline Result run(const std::vector<std::string>& args, const fs::path& log, std::chrono::milliseconds timeout = 60s) {
-  Process p(args, log);
-  Result r;
-  r.code = p.wait(timeout);
-  r.output = p.output();
-  return r;
-}
 
 /// A rig file on loopback UDP (no shared memory: a killed process leaves
 /// nothing in /dev/shm), the paper's road 1 scenario.
