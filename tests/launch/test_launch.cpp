@@ -224,9 +224,10 @@ TEST(Bench, QuickRunReportsEveryFigure) {
   ShmWatch shm({211});
   const auto dir = temp_dir("bench");
   const auto r = run({bin("hil-bench"), "--no-google", "--duration", "2", "--raw-duration", "1", "--domain", "211",
-                      "--set", "scenario.duration=1", "--out", (dir / "bench.json").string(), "--work-dir",
+                      "--set", "scenario.duration=1", "--monitor-cycles", "1", "--monitor-phase-s", "2", "--out",
+                      (dir / "bench.json").string(), "--work-dir",
                       (dir / "work").string()},
-                     dir / "bench.log", 120s);
+                     dir / "bench.log", 180s);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = load_json(dir / "bench.json");
   ASSERT_TRUE(j.contains("raw_ring")) << j.dump(2);
@@ -237,7 +238,11 @@ TEST(Bench, QuickRunReportsEveryFigure) {
   ASSERT_TRUE(j.contains("lockstep")) << j.dump(2);
   EXPECT_GT(j["lockstep"]["rig_steps_per_s"].get<double>(), 0.0);
   EXPECT_GT(j["lockstep"]["sim_steps_per_s"].get<double>(), 0.0);
-  EXPECT_EQ(j["targets"].size(), 3U);
+  ASSERT_TRUE(j.contains("monitor_cost")) << j.dump(2);
+  EXPECT_GT(j["monitor_cost"]["with"]["frames"].get<double>(), 0.0);
+  EXPECT_GT(j["monitor_cost"]["without"]["frames"].get<double>(), 0.0);
+  // realtime p99 ratio, deadline misses, lockstep, monitor cost (no bench_sim with --no-google)
+  EXPECT_EQ(j["targets"].size(), 4U) << j["targets"].dump(2);
   EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
   fs::remove_all(dir);
 }

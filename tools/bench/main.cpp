@@ -15,9 +15,12 @@
 //     at the launcher - the sensor frame's stamp), p50/p99/max, DDS deadline
 //     misses and commands the plant missed; p99 as a ratio to (a)'s p99;
 //  4. (c) the lockstep rig (configs/rigs/default.yaml) against `hil sim` on
-//     the same scenario: steps per second of each, and their ratio.
+//     the same scenario: steps per second of each, and their ratio;
+//  5. (d) bench_monitor: the real-time rig's loop latency with and without
+//     hil monitor attached, alternating in the same run.
 // Targets (reported, met or not): rig p99 <= 2x the raw ring's p99; zero
-// deadline misses at 1 kHz; lockstep >= 10x real time.
+// deadline misses at 1 kHz; lockstep >= 10x real time; the monitor's p99
+// cost <= 5 %; bench_sim's passive and open-loop paper runs >= 2000x.
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <sys/utsname.h>
@@ -158,6 +161,12 @@ int main(int argc, char** argv) {
   cli.add_option("--lockstep-rig", ls_rig, "rig file of (c)")->capture_default_str();
   cli.add_option("--set", sets, "forwarded to both rig runs (e.g. --set transport.transport=shm)");
   cli.add_option("--domain", domain, "DDS domain of the rig runs and the raw ring (default: the rigs' own, ring 231)");
+  bool no_monitor = false;
+  int monitor_cycles = 3;
+  cli.add_flag("--no-monitor", no_monitor, "skip (d), the monitor's cost (bench_monitor)");
+  cli.add_option("--monitor-cycles", monitor_cycles, "(d): off/on pairs of bench_monitor")->capture_default_str();
+  double monitor_phase_s = 6.0;
+  cli.add_option("--monitor-phase-s", monitor_phase_s, "(d): seconds of each phase")->capture_default_str();
   cli.add_flag("--no-google", no_google, "skip the Google Benchmark programs (bench_sim, bench_fuzzy, ...)");
   cli.add_flag("--no-raw", no_raw, "skip (a)");
   cli.add_flag("--no-realtime", no_realtime, "skip (b)");
@@ -183,13 +192,15 @@ int main(int argc, char** argv) {
   if (domain >= 0) rig_sets.insert(rig_sets.end(), {"--set", "domain_id=" + std::to_string(domain)});
   int failures = 0;
 
+  json sim_targets = json::object();
   // ---- 1. Google Benchmark programs -----------------------------------------------
   if (!no_google) {
     json g = json::object();
     std::vector<fs::path> programs;
     for (const auto& e : fs::directory_iterator(bin)) {
       const std::string n = e.path().filename().string();
-      if (n.rfind("bench_", 0) == 0 && n != "bench_dds" && ::access(e.path().c_str(), X_OK) == 0) programs.push_back(e.path());
+      // bench_dds and bench_monitor are not Google Benchmark programs: (a) and (d) run them.
+      if (n.rfind("bench_", 0) == 0 && n != "bench_dds" && n != "bench_monitor" && ::access(e.path().c_str(), X_OK) == 0) programs.push_back(e.path());
     }
     std::sort(programs.begin(), programs.end());
     for (const auto& p : programs) {
@@ -213,6 +224,13 @@ int main(int argc, char** argv) {
           if (b.contains(c)) std::cout << ", " << c << " " << fmt(-1, num(b, c));
         }
         std::cout << "\n";
+        // Issue 2's target: the 7 s paper scenario passive and open loop at >= 2000x real time.
+        const std::string name = b.value("name", "");
+        if (n == "bench_sim" && (name == "BM_Paper7s_Passive" || name == "BM_Paper7s_OpenLoopActuator")) {
+          const double rtf = num(b, "rt_factor");
+          sim_targets[name == "BM_Paper7s_Passive" ? "sim_passive_ge_2000x_real_time" : "sim_open_loop_ge_2000x_real_time"] =
+              {{"value", rtf}, {"target", 2000.0}, {"met", rtf >= 2000.0}};
+        }
       }
     }
     result["google_benchmark"] = g;
@@ -356,6 +374,30 @@ int main(int argc, char** argv) {
     }
   }
 
+  // ---- 5. (d) the monitor's own cost ------------------------------------------------
+  if (!no_monitor) {
+    std::cout << "\n== (d) hil monitor's cost: the real-time rig's loop latency with and without it attached ==\n";
+    const fs::path js = work / "bench_monitor.json";
+    std::vector<std::string> args = {(bin / "bench_monitor").string(), "--out", js.string(), "--cycles",
+                                     std::to_string(monitor_cycles), "--phase-s", fmt(-1, monitor_phase_s)};
+    if (domain >= 0) args.insert(args.end(), {"--domain", std::to_string(domain)});
+    const int rc = run(args, work / "bench_monitor.log", true);
+    const auto j = read_json(js);
+    if (rc != 0 || !j) {
+      ++failures;
+      std::cout << "  bench_monitor failed (exit " << rc << "):\n" << tail(work / "bench_monitor.log");
+    } else {
+      const double inc = num(*j, "p99_increase_percent");
+      std::cout << "  loop p99 without " << fmt(0, num((*j)["without"], "p99_us")) << " us, with "
+                << fmt(0, num((*j)["with"], "p99_us")) << " us: " << fmt(1, inc) << " % (p50 "
+                << fmt(1, num(*j, "p50_increase_percent")) << " %); the monitor's CPU "
+                << fmt(1, num(*j, "monitor_cpu_percent")) << " %\n";
+      result["monitor_cost"] = *j;
+      targets["monitor_p99_increase_le_5_percent"] = {{"value", inc}, {"target", 5.0}, {"met", inc <= 5.0}};
+    }
+  }
+
+  for (const auto& [name, t] : sim_targets.items()) targets[name] = t;
   result["targets"] = targets;
   result["machine"]["loadavg_after"] = loadavg();
   std::cout << "\n== targets ==\n";
