@@ -10,7 +10,8 @@ target_compile_definitions(test_launch PRIVATE HIL_BIN_DIR="${CMAKE_BINARY_DIR}/
 # directory is configured: bench/ comes after tests/).
 function(_hil_test_launch_deps)
   foreach(t hil hil-launch hil-discovery-server hil-sim hil-bench bench_dds hil-bridge hil-daq-standin
-            hil-plant hil-ingest hil-force-controller hil-valve-controller hil-tuner)
+            hil-plant hil-ingest hil-force-controller hil-valve-controller hil-tuner hil-record hil-bag
+            bench_monitor)
     if(TARGET ${t})
       add_dependencies(test_launch ${t})
     endif()

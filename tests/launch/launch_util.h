@@ -8,7 +8,7 @@
 //   204 Launch.NeverRestartFailsNamingIt      205/206 Bridge.LockstepEqualsPlainRig
 //   207/208 Bridge.WithSensorNoiseEqualsPlainRig
 //   209 Deploy.SingleHostRig                  210 Deploy.MultiHostUdpRigOnLoopback
-//   211 Bench.QuickRunReportsEveryFigure
+//   211 Bench.QuickRunReportsEveryFigure       212 Launch.RecordBlockRecordsTheRun
 // UDP ports of the DAQ link: 66x0/66x1 per test; discovery server 11830.
 
 #include <fcntl.h>

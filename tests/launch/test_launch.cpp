@@ -220,6 +220,56 @@ TEST(Binaries, EveryOneAnswersHelp) {
   fs::remove_all(dir);
 }
 
+// A rig file's `record:` block: hil launch runs hil-record as process
+// "recorder", every writer waits for it, and the session it leaves holds the
+// whole run: exported, its run CSV is byte for byte the launcher's --out.
+TEST(Launch, RecordBlockRecordsTheRun) {
+  ShmWatch shm({212});
+  const auto dir = temp_dir("record");
+  std::string text = read_file(kDefaultRig);
+  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
+  text += "\nrecord:\n  enabled: true\n  file: " + (dir / "session.db3").string() + "\n  exclude: [health]\n";
+  write_file(dir / "rig.yaml", text);
+
+  const auto r = run(launch((dir / "rig.yaml").string(), 212,
+                            {"--set", "scenario.duration=0.5", "--out", (dir / "rig.csv").string()}),
+                     dir / "launch.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("[recorder]"), std::string::npos) << "the recorder runs as a rig process";
+  EXPECT_NE(r.output.find("rows: 500 of 500 collected"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "session.db3")) << r.output;
+
+  const auto info = run({bin("hil-bag"), "info", (dir / "session.db3").string(), "--json"}, dir / "info.log");
+  ASSERT_EQ(info.code, 0) << info.output;
+  const auto j = nlohmann::json::parse(info.output.substr(info.output.find('{')));
+  EXPECT_TRUE(j["finalized"].get<bool>());
+  EXPECT_EQ(j["lost"].get<std::uint64_t>(), 0U);
+  for (const auto& t : j["topics"]) {
+    EXPECT_NE(t["name"], "hil/health") << "excluded by record.exclude";
+    if (t["name"] == "hil/sensor_frame" || t["name"] == "hil/valve_command") {
+      EXPECT_EQ(t["count"].get<std::uint64_t>(), 500U) << t["name"];
+    }
+  }
+  const auto exp = run({bin("hil-bag"), "export", (dir / "session.db3").string(), "--csv", (dir / "csv").string(),
+                        "--run-only"},
+                       dir / "export.log");
+  ASSERT_EQ(exp.code, 0) << exp.output;
+  const std::string ours = read_file(dir / "csv" / "run.csv");
+  EXPECT_EQ(std::count(ours.begin(), ours.end(), '\n'), 501);
+  EXPECT_TRUE(ours == read_file(dir / "rig.csv")) << "the session's run CSV differs from hil launch --out";
+
+  // A bad key in the block: a configuration error naming it, nothing started.
+  write_file(dir / "bad.yaml", text + "  flush_msec: 5\n");
+  const auto bad = run(launch((dir / "bad.yaml").string(), 212, {}), dir / "bad.log");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("record.flush_msec"), std::string::npos) << bad.output;
+  EXPECT_EQ(bad.output.find("started"), std::string::npos) << bad.output;
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
 TEST(Bench, QuickRunReportsEveryFigure) {
   ShmWatch shm({211});
   const auto dir = temp_dir("bench");

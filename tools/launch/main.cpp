@@ -35,6 +35,7 @@
 #include <sstream>
 
 #include "hil/app/app.h"
+#include "hil/recording/record_config.h"
 #include "hil/rig/rig.h"
 #include "hil/sim/report.h"
 #include "observer.h"
@@ -57,6 +58,8 @@ fs::path self_dir(const char* argv0) {
 
 /// KEEP_LAST depth of the data topics in a collected lockstep run (see main).
 constexpr int kLockstepObserverDepth = 4096;
+/// The process hil launch adds for a rig file's `record: {enabled: true}`.
+constexpr const char* kRecorderName = "recorder";
 
 bool is_executable(const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; }
 
@@ -171,11 +174,34 @@ int main(int argc, char** argv) {
   std::optional<hil::launch::RigObserver> observer_storage;
   const bool collect = !no_collect;
   const std::string plant_name = plant_process(rig);
+  bool records = false;  // record.enabled: hil-record runs as process "recorder"
   try {
     hil::app::setup_logging("launch", log_level);
     hil::app::install_stop_handlers();
     std::signal(SIGPIPE, SIG_IGN);
     if (rig.processes.empty()) throw hil::ConfigError(rig.source + ": processes: the rig has no process to launch");
+    // `record: {enabled: true, ...}`: hil-record joins the rig as process
+    // "recorder", started first; the block is checked here (and again by
+    // hil-record, which reads it from the rig file), so a bad key starts nothing.
+    if (rig.record && !rig.record.IsNull()) {
+      const auto rc = hil::recording::RecordConfig::parse(rig.record, rig.source);
+      if (rc.enabled) {
+        for (const auto& p : rig.processes) {
+          if (p.name == kRecorderName) {
+            throw hil::ConfigError(rig.source + ": processes." + kRecorderName +
+                                   ": the name is taken by record.enabled (rename the process)");
+          }
+        }
+        hil::rig::ProcessConfig recorder;
+        recorder.name = kRecorderName;
+        recorder.executable = "hil-record";
+        rig.processes.insert(rig.processes.begin(), recorder);
+        records = true;
+      }
+    }
+    // Passive readers every writer waits for (so they see frame 0): the
+    // collector and the recorder.
+    const int added_observers = (collect ? 1 : 0) + (records ? 1 : 0);
     if (!collect && !out_csv.empty()) throw std::invalid_argument("--out needs the collector (drop --no-collect)");
     const std::string rig_abs = fs::absolute(rig_path).lexically_normal().string();
     // Lockstep with the collector: the collector is outside the loop, so a
@@ -198,8 +224,11 @@ int main(int argc, char** argv) {
       if (hil_program) {
         s.args = {"--rig", rig_abs, "--name", p.name};
         for (const auto& o : overrides) s.args.insert(s.args.end(), {"--set", o});
+        if (added_observers > 0) {
+          s.args.insert(s.args.end(),
+                        {"--set", "timing.observers=" + std::to_string(rig.timing.observers + added_observers)});
+        }
         if (collect) {
-          s.args.insert(s.args.end(), {"--set", "timing.observers=" + std::to_string(rig.timing.observers + 1)});
           if (deep_depth > rig.timing.depth) s.args.insert(s.args.end(), {"--set", "timing.depth=" + std::to_string(deep_depth)});
         }
         if (level_opt->count() > 0) s.args.insert(s.args.end(), {"--log-level", log_level});
@@ -211,11 +240,9 @@ int main(int argc, char** argv) {
     if (std::none_of(specs.begin(), specs.end(), [](const auto& s) { return s.rig_service; })) {
       for (auto& s : specs) s.rig_service = true;
     }
-    if (collect) {
-      // The rig as its processes see it: one more observer. (The deeper
-      // history needs nothing here: the collector's readers are deep anyway.)
-      rig.timing.observers += 1;
-    }
+    // The rig as its processes see it. (The deeper history needs nothing
+    // here: the collector's and the recorder's readers are deep anyway.)
+    rig.timing.observers += added_observers;
     hil::launch::RigObserver::Options oo;
     oo.collect = collect;
     oo.csv_path = out_csv;
