@@ -17,7 +17,7 @@ endforeach()
 if(_hil_have_rig)
   foreach(name test_monitor_rig test_monitor_page)
     hil_add_gtest(NAME ${name} SOURCES ${name}.cpp LIBS hil_monitor nlohmann_json::nlohmann_json
-                  LABELS "integration;dds")
+                  LABELS "integration;dds" SERIAL)
     target_compile_definitions(${name} PRIVATE HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
     add_dependencies(${name} ${_hil_rig_exes})
   endforeach()

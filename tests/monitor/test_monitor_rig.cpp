@@ -150,7 +150,7 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
   const fs::path dir = test_dir("sigkill");
   {
     Rig rig(kDomain, dir);
-    Child mon(monitor_args(kDomain, {"--duration", "14", "--period", "0.25", "--json", "--fail-on",
+    Child mon(monitor_args(kDomain, {"--duration", "20", "--period", "0.25", "--json", "--fail-on",
                                      "liveliness_lost>0"}),
               dir / "monitor.out", dir / "monitor.err");
     // Wait until the monitor sees the five processes alive and the loop running.
@@ -167,12 +167,24 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     ASSERT_TRUE(ready) << mon.err() << rig.logs();
 
     // A second monitor with only the domain (no rig file): discovery alone.
-    Child by_domain({bin("hil-monitor"), "--domain", std::to_string(kDomain), "--interface", "127.0.0.1", "--peer",
-                     "127.0.0.1", "--lease", "1", "--once", "--json", "--warmup", "1.5"},
-                    dir / "by_domain.out", dir / "by_domain.err");
-    ASSERT_EQ(by_domain.wait(20s), 0) << by_domain.err();
-    const auto bd = json_lines(by_domain.out());
-    ASSERT_EQ(bd.size(), 1U) << by_domain.out();
+    // Discovery on a loaded machine can take longer than one warm-up: up to
+    // three tries, until it has seen all five processes and every data topic's writer at its rate.
+    std::vector<Json> bd;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      Child by_domain({bin("hil-monitor"), "--domain", std::to_string(kDomain), "--interface", "127.0.0.1", "--peer",
+                       "127.0.0.1", "--lease", "1", "--once", "--json", "--warmup", "2"},
+                      dir / "by_domain.out", dir / "by_domain.err");
+      ASSERT_EQ(by_domain.wait(20s), 0) << by_domain.err();
+      bd = json_lines(by_domain.out());
+      ASSERT_EQ(bd.size(), 1U) << by_domain.out();
+      bool all = true;
+      for (const auto& p : Rig::kProcesses) all = all && process(bd[0], p) != nullptr;
+      for (const auto& k : kDataTopics) {
+        const Json* t = topic(bd[0], k);
+        all = all && t != nullptr && (*t)["writers"].size() == 1U && (*t)["rate_hz"].get<double>() > 200.0;
+      }
+      if (all) break;
+    }
     expect_valid(bd[0], "--domain snapshot");
     for (const auto& p : Rig::kProcesses) {
       const Json* pj = process(bd[0], p);
@@ -202,24 +214,33 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     EXPECT_EQ(code, 1) << mon.err();
     EXPECT_NE(mon.err().find("FAIL liveliness_lost>0"), std::string::npos) << mon.err();
 
-    // The writer of hil/force_demand was reported lost within its lease (1 s).
-    const Json* fd = topic(last, "force_demand");
-    ASSERT_NE(fd, nullptr);
+    // The writer of hil/force_demand was reported lost within its lease (1 s):
+    // in the first snapshot that says so (once the participant's own lease
+    // runs out too, its endpoints leave the tables).
+    const Json* lost = nullptr;
+    for (const auto& snap : snaps) {
+      const Json* t = topic(snap, "force_demand");
+      if (t != nullptr && (*t)["writers"].size() == 1U && (*t)["writers"][0]["liveliness"] == "lost") {
+        lost = &snap;
+        break;
+      }
+    }
+    ASSERT_NE(lost, nullptr) << "no snapshot shows the force controller's writer lost:\n" << last.dump(1);
+    const Json* fd = topic(*lost, "force_demand");
+    EXPECT_GE((*topic(last, "force_demand"))["liveliness_lost"].get<int>(), 1);
     EXPECT_GE((*fd)["liveliness_lost"].get<int>(), 1);
-    ASSERT_EQ((*fd)["writers"].size(), 1U) << fd->dump(1);
     const Json& w = (*fd)["writers"][0];
     EXPECT_EQ(w["process"], "force_controller");
-    EXPECT_EQ(w["liveliness"], "lost");
     ASSERT_TRUE(w["liveliness_lost_at_ns"].is_number());
     const double after_s = static_cast<double>(w["liveliness_lost_at_ns"].get<std::int64_t>() - kill_ns) * 1e-9;
-    const double lease_s = last["rig"]["lease_s"].get<double>();
+    const double lease_s = lost->at("rig")["lease_s"].get<double>();
     std::cout << "[measured] liveliness lost reported " << after_s << " s after SIGKILL (lease " << lease_s << " s)\n";
     EXPECT_GT(after_s, 0.0);
     EXPECT_LE(after_s, lease_s + 0.25);
-    const Json* fc = process(last, "force_controller");
+    const Json* fc = process(*lost, "force_controller");
     ASSERT_NE(fc, nullptr);
     EXPECT_EQ((*fc)["liveliness"], "lost");
-    EXPECT_EQ((*process(last, "plant"))["liveliness"], "alive");
+    EXPECT_EQ((*process(*lost, "plant"))["liveliness"], "alive");
     EXPECT_EQ((*topic(last, "sensor_frame"))["liveliness_lost"].get<int>(), 0);
 
     rig.stop();
