@@ -145,6 +145,23 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   EXPECT_LT(h50, 40e3);
 }
 
+/// The nice level of every thread of `pid` (/proc/<pid>/task/<tid>/stat, field 19).
+std::vector<int> thread_nice_levels(pid_t pid) {
+  std::vector<int> out;
+  std::error_code ec;
+  for (const auto& t : fs::directory_iterator(fs::path("/proc") / std::to_string(pid) / "task", ec)) {
+    const std::string stat = read_file(t.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));  // fields 3, 4, ...
+    std::string field;
+    for (int i = 3; i <= 19 && rest >> field; ++i) {
+      if (i == 19) out.push_back(std::stoi(field));
+    }
+  }
+  return out;
+}
+
 TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
   constexpr std::uint32_t kDomain = 173;
   const fs::path dir = test_dir("sigkill");
@@ -172,8 +189,15 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     std::vector<Json> bd;
     for (int attempt = 0; attempt < 3; ++attempt) {
       Child by_domain({bin("hil-monitor"), "--domain", std::to_string(kDomain), "--interface", "127.0.0.1", "--peer",
-                       "127.0.0.1", "--lease", "1", "--once", "--json", "--warmup", "2"},
+                       "127.0.0.1", "--lease", "1", "--once", "--json", "--warmup", "2", "--nice", "7"},
                       dir / "by_domain.out", dir / "by_domain.err");
+      if (attempt == 0) {
+        // --nice: set before the participant exists, so every thread (DDS's too) runs at it.
+        std::this_thread::sleep_for(1000ms);
+        const std::vector<int> nice = thread_nice_levels(by_domain.pid());
+        EXPECT_GE(nice.size(), 4U) << "the monitor's main thread and Fast DDS's threads";
+        for (const int n : nice) EXPECT_EQ(n, 7);
+      }
       ASSERT_EQ(by_domain.wait(20s), 0) << by_domain.err();
       bd = json_lines(by_domain.out());
       ASSERT_EQ(bd.size(), 1U) << by_domain.out();

@@ -9,6 +9,7 @@
 // (each printed on stderr); 2 configuration or command-line error.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -106,8 +107,18 @@ int main(int argc, char** argv) {
   cli.add_flag("--loop-only", loop_only,
                "read only sensor_frame, valve_command and the supervision topics (cheaper; no rate/latency of the "
                "other data topics, no z_s/f_a/f_d charts)");
+  int nice_level = 0;
+  cli.add_option("--nice", nice_level,
+                 "run at this nice level (0..19; set before any DDS thread starts, so they all inherit it): an "
+                 "observer that yields the CPU to the rig, at the price of its own reception timestamps when both "
+                 "cores are busy")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 19));
   cli.add_option("--log-level", log_level, hil::app::kLogLevels)->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
+  if (nice_level > 0 && ::setpriority(PRIO_PROCESS, 0, nice_level) != 0) {
+    std::fprintf(stderr, "hil monitor: warning: nice %d refused; normal priority\n", nice_level);
+  }
 
   hil::monitor::MonitorOptions mo;
   std::vector<hil::monitor::Threshold> thresholds;
