@@ -9,12 +9,10 @@
 // Rejected input (PlantState invalid or non-finite): the force loop holds
 // f_d; the service counts it and logs the reason once per status period.
 // The gains, the lockstep gains gate and the loop: hil::rig::ControllerShell.
-#include <spdlog/spdlog.h>
 
 #include <optional>
 
 #include "hil/control/force_loop.h"
-#include "hil/ingest/ingest.h"
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
 
@@ -82,16 +80,7 @@ class ForceService {
     state_.pop();
   }
 
-  void report() {
-    const std::uint64_t n = reject_.take_unreported();
-    if (n > 0) {
-      spdlog::warn("rejected {} plant state(s) since the last report ({} in total: {}; force demand held); last: frame "
-                   "{}: {}{}",
-                   n, reject_.count, hil::rig::describe_totals(reject_.by_fault), reject_.last_seq, hil::rig::to_string(reject_.last_fault),
-                   reject_.last_mask != 0 ? " (" + hil::ingest::Ingest::describe_rejection(reject_.last_mask) + ")"
-                                          : std::string());
-    }
-  }
+  void report() { hil::rig::warn_new_rejections(reject_, "force demand"); }
 
   ServiceRuntime& rt_;
   const hil::rig::InjectedDelay& delay_;

@@ -8,13 +8,11 @@
 // Rejected input (PlantState invalid or non-finite, a non-finite demand):
 // the valve law holds its command; counted and logged once per status period.
 // The gains, the lockstep gains gate and the loop: hil::rig::ControllerShell.
-#include <spdlog/spdlog.h>
 
 #include <memory>
 #include <optional>
 
 #include "hil/control/valve_loop.h"
-#include "hil/ingest/ingest.h"
 #include "hil/rig/rig.h"
 #include "hil/sim/open_loop_table.h"
 #include "hil/transport/convert.h"
@@ -102,16 +100,7 @@ class ValveService {
     hil::rig::pop_fronts(state_, demand_);
   }
 
-  void report() {
-    const std::uint64_t n = reject_.take_unreported();
-    if (n > 0) {
-      spdlog::warn("rejected {} input(s) since the last report ({} in total: {}; valve command held); last: frame {}: "
-                   "{} {}{}",
-                   n, reject_.count, hil::rig::describe_totals(reject_.by_fault), reject_.last_seq, reject_.input, hil::rig::to_string(reject_.last_fault),
-                   reject_.last_mask != 0 ? " (" + hil::ingest::Ingest::describe_rejection(reject_.last_mask) + ")"
-                                          : std::string());
-    }
-  }
+  void report() { hil::rig::warn_new_rejections(reject_, "valve command"); }
 
   ServiceRuntime& rt_;
   const hil::rig::InjectedDelay& delay_;

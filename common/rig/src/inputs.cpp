@@ -1,6 +1,10 @@
 #include "hil/rig/inputs.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
+
+#include "hil/ingest/ingest.h"
 
 namespace hil::rig {
 
@@ -21,6 +25,14 @@ std::string describe_totals(const std::array<std::uint64_t, 3>& by_fault) {
     out += std::to_string(by_fault[i]) + " " + to_string(static_cast<InputFault>(i));
   }
   return out.empty() ? "none" : out;
+}
+
+void warn_new_rejections(RejectLog& log, const char* what_held) {
+  const std::uint64_t n = log.take_unreported();
+  if (n == 0) return;
+  spdlog::warn("rejected {} input(s) since the last report ({} in total: {}; {} held); last: frame {}: {} {}{}", n,
+               log.count, describe_totals(log.by_fault), what_held, log.last_seq, log.input, to_string(log.last_fault),
+               log.last_mask != 0 ? " (" + ingest::Ingest::describe_rejection(log.last_mask) + ")" : std::string());
 }
 
 InputFault check_state(const PlantState& s) noexcept {

@@ -61,6 +61,11 @@ struct RejectLog {
   }
 };
 
+/// Logs (warning) the rejections `log` counted since the last call, if any:
+/// how many, the totals per fault, what the service held instead, and the
+/// last one with its reason. For a service's periodic report, never the cycle.
+void warn_new_rejections(RejectLog& log, const char* what_held);
+
 /// Gains that arrived on hil/gains, waiting to take effect: a set stamped
 /// with frame j is in force from step j + 1 on (the rule of hil sim's
 /// ControlStack: gains computed from frame k take effect at k + 1). Config
