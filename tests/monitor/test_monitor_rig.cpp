@@ -265,7 +265,7 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     ASSERT_NE(fc, nullptr);
     EXPECT_EQ((*fc)["liveliness"], "lost");
     EXPECT_EQ((*process(*lost, "plant"))["liveliness"], "alive");
-    EXPECT_EQ((*topic(last, "sensor_frame"))["liveliness_lost"].get<int>(), 0);
+    EXPECT_EQ((*topic(*lost, "sensor_frame"))["liveliness_lost"].get<int>(), 0) << "the plant stayed alive";
 
     rig.stop();
     EXPECT_TRUE(rig.leftovers().empty()) << "a SIGKILLed process's files must be swept";
