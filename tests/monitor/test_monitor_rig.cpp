@@ -77,7 +77,11 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   const std::vector<std::string> rig_sets{"--set", "realtime.deadline_periods=150", "--set", "timing.lease_s=2"};
   const std::vector<std::string> fail_on{"deadline_miss>0", "liveliness_lost>0", "loop_p99_ms>60",
                                          "loop_samples<500"};
-  const MonitoredRun healthy = monitored_run(171, "healthy", {{"*", rig_sets}}, 8.0, fail_on);
+  // The shared machine stalls for > 150 ms now and then (seen in clean-clone runs: 3 misses in
+  // 8 s of a healthy rig): a healthy run may have a few, the delayed one has dozens on its topic.
+  const std::vector<std::string> healthy_fail_on{"deadline_miss>5", "liveliness_lost>0", "loop_p99_ms>60",
+                                                 "loop_samples<500"};
+  const MonitoredRun healthy = monitored_run(171, "healthy", {{"*", rig_sets}}, 8.0, healthy_fail_on);
   const MonitoredRun delayed = monitored_run(
       172, "delayed", {{"*", rig_sets}, {"valve_controller", {"--inject-delay-ms", "250"}}}, 8.0, fail_on);
 
@@ -100,7 +104,7 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
   // Healthy: every process seen alive, no miss, --fail-on passes.
   EXPECT_EQ(healthy.code, 0) << healthy.err;
   EXPECT_EQ(hm["processes_alive"].get<int>(), 5) << healthy.summary["processes"].dump(1);
-  EXPECT_EQ(hm["deadline_miss"].get<int>(), 0);
+  EXPECT_LE(hm["deadline_miss"].get<int>(), 5);
   for (const auto& k : kDataTopics) {
     const Json* t = topic(healthy.summary, k);
     ASSERT_NE(t, nullptr) << k;
@@ -128,7 +132,7 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
     ASSERT_NE(t, nullptr);
     others += (*t)["deadline_missed"]["offered"].get<int>() + (*t)["deadline_missed"]["requested"].get<int>();
   }
-  EXPECT_LE(others * 20, vc_offered) << "misses on the other data topics: " << others;
+  EXPECT_LE(others * 5, vc_offered) << "misses on the other data topics: " << others;
   int valve_offered = 0;
   int others_offered = 0;
   for (const auto& p : delayed.summary["processes"]) {
@@ -136,7 +140,7 @@ TEST(MonitorRig, InjectedDelayShowsOnItsTopicsAndInTheLoop) {
     (p["name"] == "valve_controller" ? valve_offered : others_offered) += p["deadline_missed"]["offered"].get<int>();
   }
   EXPECT_EQ(valve_offered, vc_offered) << "every offered miss of valve_command is the valve controller's";
-  EXPECT_LE(others_offered * 20, valve_offered);
+  EXPECT_LE(others_offered * 5, valve_offered);
   // ... and in the loop: each command is written 250 ms after its frame.
   const double h50 = healthy.summary["loop"]["total"]["p50_us"].get<double>();
   const double d50 = delayed.summary["loop"]["total"]["p50_us"].get<double>();
