@@ -20,8 +20,11 @@
 //   --hil_rate_hz=R      origin rate (default 1000)
 //   --hil_domain=D       DDS domain (default 231)
 //   --hil_fifo_priority=P  SCHED_FIFO priority of the ring's cyclic threads, as
-//                        the rig's realtime.sched_fifo_priority (default 0: none;
-//                        listener mode: only the origin's, DDS's threads stay normal)
+//                        the rig's realtime.sched_fifo_priority (default 0: none)
+//   --hil_dds_thread_priority=Q  SCHED_FIFO priority of every other thread of
+//                        each ring member (Fast DDS's), as the rig's
+//                        realtime.dds_thread_priority (default -1: as P; 0: normal)
+//   --hil_best_effort    BEST_EFFORT instead of RELIABLE (the fastest the ring gets)
 // Internal: --hil_forwarder=<i> --hil_hops=N --hil_wakeup=W (DDS ring member),
 //           --hil_pipe_member (pipe ring member).
 #include <benchmark/benchmark.h>
@@ -65,6 +68,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <hil_idl/SensorFramePubSubTypes.h>
 
+#include "hil/rig/realtime.h"
+
 namespace {
 
 namespace dds = eprosima::fastdds::dds;
@@ -73,11 +78,20 @@ using Clock = std::chrono::steady_clock;
 double g_duration_s = 5.0;
 double g_rate_hz = 1000.0;
 int g_domain = 231;
-int g_fifo_priority = 0;  // SCHED_FIFO for the ring's cyclic threads (0: normal scheduling)
+int g_fifo_priority = 0;         // SCHED_FIFO for the ring's cyclic threads (0: normal scheduling)
+int g_dds_thread_priority = -1;  // SCHED_FIFO for every other thread (-1: as g_fifo_priority)
+bool g_best_effort = false;      // BEST_EFFORT instead of the rig's RELIABLE
 
-/// SCHED_FIFO for the calling thread, as the rig's services do for theirs.
-void enter_fifo() {
-  if (g_fifo_priority <= 0) return;
+/// SCHED_FIFO for the calling thread (if `cyclic`) and for Fast DDS's
+/// threads, as the rig's services do (hil::rig::apply_realtime): call it once
+/// the ring member's entities exist.
+void enter_fifo(bool cyclic) {
+  const int dds = g_dds_thread_priority < 0 ? g_fifo_priority : g_dds_thread_priority;
+  if (dds > 0) {
+    const hil::rig::ThreadPromotion t = hil::rig::set_other_threads_fifo(dds);
+    if (t.refused > 0) std::fprintf(stderr, "bench_dds: SCHED_FIFO %d refused for DDS threads (%s)\n", dds, t.error.c_str());
+  }
+  if (!cyclic || g_fifo_priority <= 0) return;
   sched_param sp{};
   sp.sched_priority = g_fifo_priority;
   if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
@@ -118,12 +132,12 @@ class RingNode : public dds::DataReaderListener {
     pub_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     sub_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    wq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+    wq.reliability().kind = g_best_effort ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
     wq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     wq.history().depth = 8;
     wq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
     dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    rq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+    rq.reliability().kind = g_best_effort ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
     rq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     rq.history().depth = 8;
     rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
@@ -286,6 +300,11 @@ void report(benchmark::State& state, std::vector<std::int64_t>& rtt, std::uint64
   state.counters["p99_us"] = q(0.99);
   state.counters["max_us"] = rtt.empty() ? 0.0 : static_cast<double>(rtt.back()) * 1e-3;
   state.counters["samples"] = static_cast<double>(rtt.size());
+  // Round trips longer than one period: the rig counts these as deadline
+  // misses, so here they are the floor of that count on this machine.
+  const auto period_ns = static_cast<std::int64_t>(1e9 / g_rate_hz);
+  state.counters["over_period"] =
+      static_cast<double>(rtt.end() - std::upper_bound(rtt.begin(), rtt.end(), period_ns));
   state.counters["timeouts"] = static_cast<double>(timeouts);
   state.counters["rate_hz"] = g_rate_hz;
 }
@@ -296,7 +315,9 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
     children.push_back(spawn({self_exe(), "--hil_forwarder=" + std::to_string(i), "--hil_hops=" + std::to_string(hops),
                               "--hil_wakeup=" + std::string(listener_mode ? "listener" : "waitset"),
                               "--hil_domain=" + std::to_string(g_domain),
-                              "--hil_fifo_priority=" + std::to_string(g_fifo_priority)}));
+                              "--hil_fifo_priority=" + std::to_string(g_fifo_priority),
+                              "--hil_dds_thread_priority=" + std::to_string(g_dds_thread_priority),
+                              "--hil_best_effort=" + std::string(g_best_effort ? "1" : "0")}));
   }
   std::vector<std::int64_t> rtt;
   std::uint64_t timeouts = 0;
@@ -314,7 +335,7 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
     for (int w = 0; w < 100; ++w) origin.round_trip(++k, listener_mode);
     const auto period_ns = static_cast<std::int64_t>(1e9 / g_rate_hz);
     rtt.reserve(static_cast<std::size_t>(state.max_iterations));
-    enter_fifo();
+    enter_fifo(true);
     std::int64_t tick = now_ns() + period_ns;
     for (auto _ : state) {
       sleep_until_ns(tick);
@@ -341,9 +362,10 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
   RingNode node(index - 1, index % hops, listener_mode);
   node.matched(1, 1, std::chrono::seconds(30));
   if (listener_mode) {
+    enter_fifo(false);
     while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   } else {
-    enter_fifo();
+    enter_fifo(true);
     node.forward_loop();
   }
   return 0;
@@ -352,6 +374,7 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
 // ---- the pipe ring -------------------------------------------------------------
 
 int pipe_member() {
+  enter_fifo(true);
   std::uint64_t v = 0;
   while (!g_stop.load()) {
     pollfd pf{STDIN_FILENO, POLLIN, 0};
@@ -374,7 +397,9 @@ void BM_PipeRing(benchmark::State& state, int hops) {
   }
   std::vector<pid_t> children;
   for (int i = 1; i < hops; ++i) {
-    children.push_back(spawn({self_exe(), "--hil_pipe_member"}, p[static_cast<std::size_t>(i - 1)][0],
+    children.push_back(spawn({self_exe(), "--hil_pipe_member", "--hil_fifo_priority=" + std::to_string(g_fifo_priority),
+                              "--hil_dds_thread_priority=0"},
+                             p[static_cast<std::size_t>(i - 1)][0],
                              p[static_cast<std::size_t>(i)][1]));
   }
   for (auto& fd : p) {
@@ -405,6 +430,11 @@ void BM_PipeRing(benchmark::State& state, int hops) {
     stop_children(children);
     return;
   }
+  {
+    sched_param sp{};
+    sp.sched_priority = g_fifo_priority;
+    if (g_fifo_priority > 0) pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  }
   std::int64_t tick = now_ns() + period_ns;
   for (auto _ : state) {
     sleep_until_ns(tick);
@@ -423,6 +453,8 @@ void BM_PipeRing(benchmark::State& state, int hops) {
     const std::int64_t now = now_ns();
     if (tick < now) tick = now + period_ns;
   }
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   for (auto& fd : p) {
     close(fd[0]);
     close(fd[1]);
@@ -456,6 +488,8 @@ int main(int argc, char** argv) {
   if (take_flag(argc, argv, "--hil_duration_s", v)) g_duration_s = std::stod(v);
   if (take_flag(argc, argv, "--hil_rate_hz", v)) g_rate_hz = std::stod(v);
   if (take_flag(argc, argv, "--hil_fifo_priority", v)) g_fifo_priority = std::stoi(v);
+  if (take_flag(argc, argv, "--hil_dds_thread_priority", v)) g_dds_thread_priority = std::stoi(v);
+  if (take_flag(argc, argv, "--hil_best_effort", v)) g_best_effort = v != "0";
   if (take_flag(argc, argv, "--hil_pipe_member", v)) return pipe_member();
   if (take_flag(argc, argv, "--hil_forwarder", v)) {
     const int index = std::stoi(v);

@@ -38,7 +38,8 @@ safe_state:
   resume_after: 5
 
 realtime:
-  sched_fifo_priority: 50 # the cyclic thread of every process; DDS's own threads keep normal scheduling
+  sched_fifo_priority: 50 # the cyclic thread of every process
+  dds_thread_priority: -1 # Fast DDS's threads of every process (-1: as sched_fifo_priority; 0: normal)
   cpu: -1                 # per process below
   mlockall: true
   deadline_periods: 5     # 5 ms at 1 kHz

@@ -3,8 +3,16 @@
 // simulator, the gains inbox, frame joining and the latency histogram.
 
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +63,10 @@ TEST(RigConfig, RealtimeRigHasDeadlines) {
   EXPECT_FALSE(r.qos_of(Topic::gains).deadline_s.has_value());
   EXPECT_FALSE(r.qos_of(Topic::health).deadline_s.has_value());
   EXPECT_EQ(r.realtime.sched_fifo_priority, 50);
+  EXPECT_EQ(r.realtime.dds_thread_priority, -1);
+  EXPECT_EQ(r.realtime.effective_dds_thread_priority(), 50);  // -1: as the cyclic thread
+  EXPECT_EQ(load_rig(kRealtime, {"realtime.dds_thread_priority=0"}).realtime.effective_dds_thread_priority(), 0);
+  EXPECT_EQ(load_rig(kRealtime, {"realtime.dds_thread_priority=40"}).realtime.effective_dds_thread_priority(), 40);
   EXPECT_EQ(r.process("plant")->cpu, 1);
   EXPECT_EQ(r.process("ingest")->restart, RestartPolicy::on_failure);
 }
@@ -101,6 +113,8 @@ TEST(RigConfig, EveryErrorNamesKeyAndFile) {
   EXPECT_TRUE(has(e, "vehicle.m_s") && has(e, "paper_road1.yaml") && has(e, "default.yaml")) << e;
   e = error_of({"scenario=../scenarios/none.yaml"});
   EXPECT_TRUE(has(e, "scenario") && has(e, "no such file")) << e;
+  e = error_of({"realtime.dds_thread_priority=-2"});
+  EXPECT_TRUE(has(e, "realtime.dds_thread_priority") && has(e, "default.yaml")) << e;
   e = error_of({"timing.depth=0", "realtime.sched_fifo_priority=200"});
   EXPECT_TRUE(has(e, "timing.depth") && has(e, "realtime.sched_fifo_priority")) << e;  // every problem at once
 }
@@ -342,6 +356,59 @@ TEST(LatencyHistogram, PercentilesWithinResolution) {
   }
   h.clear();
   EXPECT_EQ(h.percentile(0.5), 0);
+}
+
+/// Policy and priority of thread `tid` of this process, from the kernel.
+std::pair<int, int> sched_of(pid_t tid) {
+  sched_param sp{};
+  const int policy = ::sched_getscheduler(tid);
+  ::sched_getparam(tid, &sp);
+  return {policy, sp.sched_priority};
+}
+
+TEST(Realtime, EveryOtherThreadBecomesFifoAndTheCallerDoesNot) {
+  // Four threads standing in for Fast DDS's: each reports its tid and waits.
+  std::mutex m;
+  std::condition_variable cv;
+  bool release = false;
+  std::vector<pid_t> tids;
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i) {
+    threads.emplace_back([&] {
+      std::unique_lock lock(m);
+      tids.push_back(static_cast<pid_t>(::syscall(SYS_gettid)));
+      cv.notify_all();
+      cv.wait(lock, [&] { return release; });
+    });
+  }
+  {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return tids.size() == 4; });
+  }
+  const ThreadPromotion t = set_other_threads_fifo(7);
+  const auto self = static_cast<pid_t>(::syscall(SYS_gettid));
+  std::vector<std::pair<int, int>> seen;
+  for (const pid_t tid : tids) seen.push_back(sched_of(tid));
+  const std::pair<int, int> caller = sched_of(self);
+  // Back to normal before any assertion can return early.
+  sched_param normal{};
+  for (const pid_t tid : tids) ::sched_setscheduler(tid, SCHED_OTHER, &normal);
+  {
+    std::lock_guard lock(m);
+    release = true;
+  }
+  cv.notify_all();
+  for (auto& th : threads) th.join();
+  if (t.promoted == 0 && t.refused > 0) {
+    GTEST_SKIP() << "SCHED_FIFO not permitted here (" << t.error << "); needs CAP_SYS_NICE (CI runs as root)";
+  }
+  EXPECT_EQ(t.refused, 0) << t.error;
+  EXPECT_GE(t.promoted, 4);  // the four, and any thread gtest itself runs
+  for (const auto& s : seen) {
+    EXPECT_EQ(s.first, SCHED_FIFO);
+    EXPECT_EQ(s.second, 7);
+  }
+  EXPECT_EQ(caller.first, SCHED_OTHER);  // the cyclic thread is apply_realtime's other half
 }
 
 TEST(ProcStats, ReadsCpuAndRss) {

@@ -2,6 +2,7 @@
 // a killed child and failing processes stop everything, name the culprit and
 // leave nothing in /dev/shm; restart policies; the deploy/ rig layouts run;
 // every binary answers --help.
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "launch_util.h"
@@ -293,6 +294,24 @@ TEST(Bench, QuickRunReportsEveryFigure) {
   EXPECT_GT(j["monitor_cost"]["without"]["frames"].get<double>(), 0.0);
   // realtime p99 ratio, deadline misses, lockstep, monitor cost (no bench_sim with --no-google)
   EXPECT_EQ(j["targets"].size(), 4U) << j["targets"].dump(2);
+  // The back-to-back ceiling: both wake-ups, both reliabilities, and pipes;
+  // the lockstep target carries the best DDS one as a real-time factor (1 kHz).
+  ASSERT_TRUE(j.contains("raw_ring_back_to_back")) << j.dump(2);
+  const auto& b2b = j["raw_ring_back_to_back"];
+  double best_dds = 0.0;
+  for (const char* k : {"BM_RawDdsRing/hops:4/waitset/reliable", "BM_RawDdsRing/hops:4/listener/reliable",
+                        "BM_RawDdsRing/hops:4/waitset/best_effort", "BM_RawDdsRing/hops:4/listener/best_effort"}) {
+    ASSERT_TRUE(b2b.contains(k)) << k << "\n" << b2b.dump(2);
+    const double per_s = b2b[k]["round_trips_per_s"].get<double>();
+    EXPECT_NEAR(per_s, 1e6 / b2b[k]["p50_us"].get<double>(), 1e-6 * per_s) << k;
+    best_dds = std::max(best_dds, per_s);
+  }
+  EXPECT_TRUE(b2b.contains("BM_PipeRing/hops:4")) << b2b.dump(2);
+  EXPECT_NEAR(j["targets"]["lockstep_ge_10x_real_time"]["raw_ring_ceiling_real_time_factor"].get<double>(),
+              best_dds / 1000.0, 1e-9 * best_dds);
+  // The OS floor of the deadline target: the 1 kHz pipe ring's count, as reported in (a).
+  EXPECT_EQ(j["targets"]["zero_deadline_misses"]["os_floor_pipe_ring_over_period"].get<double>(),
+            j["raw_ring"]["BM_PipeRing/hops:4"]["over_period"].get<double>());
   EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
   fs::remove_all(dir);
 }

@@ -9,7 +9,8 @@
 //  2. (a) bench_dds: a raw Fast DDS ring with the rig loop's 4 hops (plant ->
 //     ingest -> force -> valve -> plant) at 1 kHz, round trip p50/p99/max
 //     (wait-set and listener wake-ups), and the same ring over pipes (the
-//     OS floor);
+//     OS floor), then both back to back (the ceiling of any 4-hop lockstep
+//     loop here);
 //  3. (b) the real rig in real time at 1 kHz (configs/rigs/realtime.yaml)
 //     for --duration s: the loop latency of every cycle (valve command back
 //     at the launcher - the sensor frame's stamp), p50/p99/max, DDS deadline
@@ -238,6 +239,8 @@ int main(int argc, char** argv) {
 
   // ---- 2. (a) the raw Fast DDS ring -------------------------------------------------
   std::optional<double> raw_p99_us;
+  std::optional<double> pipe_over_period;  // the OS floor of (b)'s cycles over one period
+  double dds_ceiling_per_s = 0.0;          // the best raw 4-hop ring, back to back
   if (!no_raw) {
     std::cout << "\n== (a) raw Fast DDS ring, 4 hops, 1 kHz, " << raw_duration_s << " s each, SCHED_FIFO " << raw_fifo
               << " ==\n";
@@ -258,17 +261,56 @@ int main(int argc, char** argv) {
         const json* b = find_benchmark(*j, name);
         if (b == nullptr) continue;
         raw[name] = {{"p50_us", num(*b, "p50_us")}, {"p90_us", num(*b, "p90_us")}, {"p99_us", num(*b, "p99_us")},
-                     {"max_us", num(*b, "max_us")}, {"samples", num(*b, "samples")}, {"timeouts", num(*b, "timeouts")}};
+                     {"max_us", num(*b, "max_us")}, {"samples", num(*b, "samples")}, {"timeouts", num(*b, "timeouts")},
+                     {"over_period", num(*b, "over_period")}};
         std::cout << "  " << name << ": p50 " << fmt(0, num(*b, "p50_us"))
                   << " us, p99 " << fmt(0, num(*b, "p99_us")) << " us, max " << fmt(0, num(*b, "max_us"))
-                  << " us (" << num(*b, "samples") << " round trips, " << num(*b, "timeouts") << " timeouts)\n";
+                  << " us (" << num(*b, "samples") << " round trips, " << num(*b, "over_period")
+                  << " over one period, " << num(*b, "timeouts") << " timeouts)\n";
       }
       raw["fifo_priority"] = raw_fifo;
       raw["duration_s"] = raw_duration_s;
       if (raw.contains("BM_RawDdsRing/hops:4/waitset")) raw_p99_us = raw["BM_RawDdsRing/hops:4/waitset"]["p99_us"].get<double>();
+      if (raw.contains("BM_PipeRing/hops:4")) pipe_over_period = raw["BM_PipeRing/hops:4"]["over_period"].get<double>();
       result["raw_ring"] = raw;
       result["raw_ring_google_benchmark"] = *j;
     }
+    // The same rings back to back (the next round trip as soon as one is
+    // back): the most round trips a second any 4-hop lockstep loop can make
+    // here, with this middleware and with none (pipes).
+    std::cout << "  back to back (the ceiling of a 4-hop lockstep loop), RELIABLE as the rig, then BEST_EFFORT:\n";
+    json ceiling = json::object();
+    for (const bool best_effort : {false, true}) {
+      const std::string tag = best_effort ? "best_effort" : "reliable";
+      const fs::path bjs = work / ("bench_dds_back_to_back_" + tag + ".json");
+      std::vector<std::string> bargs = {(bin / "bench_dds").string(), "--hil_duration_s=0.25", "--hil_rate_hz=20000",
+                                        best_effort ? "--benchmark_filter=RawDdsRing/hops:4" : "--benchmark_filter=hops:4",
+                                        "--benchmark_format=console", "--benchmark_out_format=json",
+                                        "--benchmark_out=" + bjs.string(),
+                                        "--hil_fifo_priority=" + std::to_string(raw_fifo),
+                                        std::string("--hil_best_effort=") + (best_effort ? "1" : "0")};
+      if (domain >= 0) bargs.push_back("--hil_domain=" + std::to_string(domain));
+      const int brc = run(bargs, work / ("bench_dds_back_to_back_" + tag + ".log"), true);
+      const auto bj = read_json(bjs);
+      if (brc != 0 || !bj) {
+        ++failures;
+        std::cout << "  bench_dds back to back (" << tag << ") failed (exit " << brc << "):\n"
+                  << tail(work / ("bench_dds_back_to_back_" + tag + ".log"));
+        continue;
+      }
+      for (const char* name : {"BM_RawDdsRing/hops:4/waitset", "BM_RawDdsRing/hops:4/listener", "BM_PipeRing/hops:4"}) {
+        const json* b = find_benchmark(*bj, name);
+        if (b == nullptr || num(*b, "p50_us") <= 0) continue;
+        const bool pipe = std::string(name).find("Pipe") != std::string::npos;
+        const std::string key = pipe ? std::string(name) : std::string(name) + "/" + tag;
+        const double per_s = 1e6 / num(*b, "p50_us");
+        ceiling[key] = {{"p50_us", num(*b, "p50_us")}, {"round_trips_per_s", per_s}};
+        std::cout << "  " << key << ": p50 " << fmt(0, num(*b, "p50_us")) << " us = " << fmt(0, per_s)
+                  << " round trips/s\n";
+        if (!pipe) dds_ceiling_per_s = std::max(dds_ceiling_per_s, per_s);
+      }
+    }
+    result["raw_ring_back_to_back"] = ceiling;
   }
 
   // ---- 3. (b) the rig in real time -----------------------------------------------------
@@ -325,6 +367,12 @@ int main(int argc, char** argv) {
       }
       const std::uint64_t misses = late + unanswered + dl;
       targets["zero_deadline_misses"] = {{"value", misses}, {"target", 0}, {"met", misses == 0}};
+      if (pipe_over_period) {
+        // Same scheduling, no middleware, no computation: what the machine
+        // itself loses (round trips over one period in (a)'s run of the pipe ring).
+        targets["zero_deadline_misses"]["os_floor_pipe_ring_over_period"] = *pipe_over_period;
+        targets["zero_deadline_misses"]["os_floor_seconds"] = raw_duration_s;
+      }
       result["rig_realtime"] = rt;
     }
   }
@@ -371,6 +419,14 @@ int main(int argc, char** argv) {
                             {"rig_real_time_factor", rig_rtf}, {"sim_steps_per_s", sim_sps},
                             {"sim_real_time_factor", sim_rtf}, {"ratio_rig_to_sim", ratio}, {"launcher", *lj}};
       targets["lockstep_ge_10x_real_time"] = {{"value", rig_rtf}, {"target", 10.0}, {"met", rig_rtf >= 10.0}};
+      if (dds_ceiling_per_s > 0) {
+        // A lockstep step needs at least one trip round the 4-hop ring.
+        const double ceiling_rtf = dds_ceiling_per_s / rate_hz;
+        std::cout << "  ceiling: the raw 4-hop Fast DDS ring back to back makes " << fmt(0, dds_ceiling_per_s)
+                  << " round trips/s = " << fmt(2, ceiling_rtf) << "x real time at " << fmt(0, rate_hz)
+                  << " Hz; the rig reaches " << fmt(0, 100.0 * rig_rtf / ceiling_rtf) << " % of it\n";
+        targets["lockstep_ge_10x_real_time"]["raw_ring_ceiling_real_time_factor"] = ceiling_rtf;
+      }
     }
   }
 
@@ -403,7 +459,16 @@ int main(int argc, char** argv) {
   std::cout << "\n== targets ==\n";
   for (const auto& [name, t] : targets.items()) {
     std::cout << "  " << name << ": " << t["value"] << " (target " << t["target"] << "): "
-              << (t["met"].get<bool>() ? "met" : "NOT met") << "\n";
+              << (t["met"].get<bool>() ? "met" : "NOT met");
+    if (t.contains("os_floor_pipe_ring_over_period")) {
+      std::cout << "; OS floor: the pipe ring had " << t["os_floor_pipe_ring_over_period"] << " round trips over one period in "
+                << t["os_floor_seconds"] << " s";
+    }
+    if (t.contains("raw_ring_ceiling_real_time_factor")) {
+      std::cout << "; ceiling of the raw 4-hop Fast DDS ring: " << fmt(2, t["raw_ring_ceiling_real_time_factor"].get<double>())
+                << "x";
+    }
+    std::cout << "\n";
   }
   std::cout << "load average after: " << loadavg() << "\n";
   if (!out_path.empty()) {

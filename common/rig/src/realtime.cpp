@@ -3,15 +3,57 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <system_error>
 
 namespace hil::rig {
 
+ThreadPromotion set_other_threads_fifo(int priority) {
+  ThreadPromotion out;
+  const auto self = static_cast<pid_t>(::syscall(SYS_gettid));
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    pid_t tid = 0;
+    try {
+      tid = static_cast<pid_t>(std::stol(e.path().filename().string()));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (tid == self) continue;
+    sched_param sp{};
+    sp.sched_priority = priority;
+    if (::sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) {
+      ++out.promoted;
+    } else if (errno != ESRCH) {  // ESRCH: the thread ended meanwhile
+      ++out.refused;
+      if (out.error.empty()) out.error = std::strerror(errno);
+    }
+  }
+  if (ec && out.error.empty()) {
+    ++out.refused;
+    out.error = "cannot list /proc/self/task: " + ec.message();
+  }
+  return out;
+}
+
 RealtimeReport apply_realtime(const RealtimeConfig& c, int cpu) {
   RealtimeReport r;
+  if (const int dds = c.effective_dds_thread_priority(); dds > 0) {
+    const ThreadPromotion t = set_other_threads_fifo(dds);
+    if (t.promoted > 0) {
+      r.applied.push_back("SCHED_FIFO priority " + std::to_string(dds) + " for the " + std::to_string(t.promoted) +
+                          " other threads (Fast DDS's)");
+    }
+    if (t.refused > 0) {
+      r.warnings.push_back("SCHED_FIFO priority " + std::to_string(dds) + " refused for " + std::to_string(t.refused) +
+                           " thread(s) (" + t.error + "): Fast DDS's threads keep normal scheduling");
+    }
+  }
   if (c.sched_fifo_priority > 0) {
     sched_param sp{};
     sp.sched_priority = c.sched_fifo_priority;

@@ -75,6 +75,7 @@ void read_safe_state(const config::Section& s, SafeStateConfig& c) {
 
 void read_realtime(const config::Section& s, RealtimeConfig& c) {
   c.sched_fifo_priority = s.get_int("sched_fifo_priority", c.sched_fifo_priority);
+  c.dds_thread_priority = s.get_int("dds_thread_priority", c.dds_thread_priority);
   c.cpu = s.get_int("cpu", c.cpu);
   c.mlockall = s.get_bool("mlockall", c.mlockall);
   c.deadline_periods = s.get_double("deadline_periods", c.deadline_periods);
@@ -230,6 +231,8 @@ Problems RealtimeConfig::validate(const std::string& k) const {
   Problems p;
   require(p, sched_fifo_priority >= 0 && sched_fifo_priority <= 99, k + ".sched_fifo_priority", sched_fifo_priority,
           "must be in [0, 99] (0: normal scheduling)");
+  require(p, dds_thread_priority >= -1 && dds_thread_priority <= 99, k + ".dds_thread_priority", dds_thread_priority,
+          "must be in [-1, 99] (-1: as sched_fifo_priority, 0: normal scheduling)");
   require(p, cpu >= -1, k + ".cpu", cpu, "must be a CPU index >= 0, or -1 (no pinning)");
   require(p, std::isfinite(deadline_periods) && deadline_periods >= 1.0 && deadline_periods <= 1e6,
           k + ".deadline_periods", deadline_periods, "must be in [1, 1e6] periods");

@@ -95,12 +95,20 @@ struct SafeStateConfig {
 };
 
 struct RealtimeConfig {
-  int sched_fifo_priority = 0;
+  int sched_fifo_priority = 0;  ///< the cyclic thread; 0: normal scheduling
+  /// Every other thread of the process (Fast DDS's receive, event and
+  /// data-sharing threads carry each sample to the cyclic thread): -1 = as
+  /// sched_fifo_priority, 0 = normal scheduling, 1..99 = this priority.
+  int dds_thread_priority = -1;
   int cpu = -1;
   bool mlockall = false;
   double deadline_periods = 5.0;
 
   Problems validate(const std::string& prefix = "realtime") const;
+  /// dds_thread_priority resolved: 0 (normal) or 1..99
+  int effective_dds_thread_priority() const noexcept {
+    return dds_thread_priority < 0 ? sched_fifo_priority : dds_thread_priority;
+  }
 };
 
 enum class RestartPolicy : std::uint8_t { never, on_failure };
