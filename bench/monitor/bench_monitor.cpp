@@ -14,15 +14,17 @@
 // with the phases without it. Target: p99 increase <= 5 %.
 //
 //   bench_monitor [--cycles 3] [--phase-s 6] [--settle-s 1] [--domain 175] [--out bench_monitor.json]
-//                 [--monitor-args "--http 127.0.0.1:0"]
+//                 [--monitor-args "--http 127.0.0.1:0"] [--set realtime.sched_fifo_priority=50 ...]
 #include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include "hil/monitor/histogram.h"
 #include "hil/monitor/monitor.h"
@@ -138,12 +140,16 @@ int main(int argc, char** argv) {
   std::uint32_t domain = 175;
   std::string out_path;
   std::string monitor_extra;
+  std::vector<std::string> rig_sets;
   cli.add_option("--cycles", cycles, "off/on pairs")->capture_default_str();
   cli.add_option("--phase-s", phase_s, "length of each phase [s]")->capture_default_str();
   cli.add_option("--settle-s", settle_s, "not counted after each attach/detach [s]")->capture_default_str();
   cli.add_option("--domain", domain, "DDS domain")->capture_default_str();
   cli.add_option("--out", out_path, "write the figures as JSON");
   cli.add_option("--monitor-args", monitor_extra, "extra arguments for hil-monitor (e.g. \"--http 127.0.0.1:0\")");
+  cli.add_option("--set", rig_sets,
+                 "a rig key for every service (repeatable), e.g. --set realtime.sched_fifo_priority=50 as "
+                 "configs/rigs/realtime.yaml (the test rig itself runs on normal scheduling)");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -154,7 +160,9 @@ int main(int argc, char** argv) {
     const double duration = 30.0 + 2.0 * cycles * (phase_s + settle_s);
     const auto rig_cfg = hil::rig::load_rig(hil::monitor::test::rig_file(), {"domain_id=" + std::to_string(domain)});
     Probe probe(rig_cfg);
-    Rig rig(domain, dir, {}, duration);
+    std::map<std::string, std::vector<std::string>> extra;
+    for (const auto& kv : rig_sets) extra["*"].insert(extra["*"].end(), {"--set", kv});
+    Rig rig(domain, dir, extra, duration);
     // Wait for the loop.
     const auto until = std::chrono::steady_clock::now() + 40s;
     while (probe.commands_seen() < 2000 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);

@@ -3,6 +3,7 @@
 // leave nothing in /dev/shm; restart policies; the deploy/ rig layouts run;
 // every binary answers --help.
 #include <algorithm>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "launch_util.h"
@@ -268,6 +269,57 @@ TEST(Launch, RecordBlockRecordsTheRun) {
   EXPECT_NE(bad.output.find("record.flush_msec"), std::string::npos) << bad.output;
   EXPECT_EQ(bad.output.find("started"), std::string::npos) << bad.output;
   EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  fs::remove_all(dir);
+}
+
+TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
+  ShmWatch shm({213});
+  const auto dir = temp_dir("monitor_summary");
+  const fs::path summary = dir / "monitor.json";
+  const auto r = run(launch(kDefaultRig, 213,
+                            {"--set", "scenario.duration=0.5", "--out", (dir / "rig.csv").string(), "--metrics",
+                             (dir / "m.json").string(), "--monitor-summary", summary.string()}),
+                     dir / "launch.log");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("rows: 500 of 500 collected"), std::string::npos) << "the monitor is outside the loop";
+  EXPECT_NE(r.output.find("[monitor]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("TOPICS (whole run)"), std::string::npos) << "its final view, forwarded\n" << r.output;
+  EXPECT_NE(r.output.find("exit 0 (stopped)"), std::string::npos) << "stopped by the launcher, not failed";
+  ASSERT_TRUE(fs::exists(summary)) << r.output;
+  const auto j = load_json(summary);
+  EXPECT_TRUE(j["final"].get<bool>());
+  EXPECT_EQ(j["rig"]["name"], "default");
+  EXPECT_EQ(j["rig"]["domain_id"].get<int>(), 213);
+  // Every rig process seen (the launcher's own participant may be listed too).
+  std::set<std::string> names;
+  for (const auto& p : j["processes"]) names.insert(p["name"].get<std::string>());
+  for (const char* p : {"plant", "ingest", "force_controller", "valve_controller", "tuner"}) {
+    EXPECT_TRUE(names.count(p)) << p << " missing from the summary";
+  }
+  // The monitor reads best effort beside the loop: up to the run's 500 frames,
+  // every one it joined answered by a command.
+  const auto loop_n = j["metrics"]["loop_samples"].get<std::uint64_t>();
+  EXPECT_GT(loop_n, 0U);
+  EXPECT_LE(loop_n, 500U);
+  for (const auto& t : j["topics"]) {
+    if (t["key"] == "sensor_frame" || t["key"] == "valve_command") {
+      EXPECT_GT(t["samples_total"].get<std::uint64_t>(), 0U) << t["key"];
+      EXPECT_LE(t["samples_total"].get<std::uint64_t>(), 500U) << t["key"];
+    }
+  }
+  EXPECT_EQ(load_json(dir / "m.json")["monitor_summary"], summary.string());
+  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+
+  // A rig process of that name: a configuration error, nothing started.
+  std::string text = read_file(kDefaultRig);
+  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
+  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
+  text += "  monitor: {executable: hil-monitor}\n";  // under processes:, the file's last block
+  write_file(dir / "clash.yaml", text);
+  const auto bad = run(launch((dir / "clash.yaml").string(), 213, {"--monitor-summary", summary.string()}),
+                       dir / "clash.log");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("processes.monitor"), std::string::npos) << bad.output;
   fs::remove_all(dir);
 }
 

@@ -153,7 +153,15 @@ TEST_F(MonitorEmptyDomain, SnapshotAndSummaryMatchTheSchema) {
     EXPECT_TRUE(errs.empty()) << errs.front() << "\n" << s.dump(2);
     EXPECT_EQ(s["version"], kSchemaVersion);
     EXPECT_EQ(s["topics"].size(), 10U);
-    EXPECT_FALSE(render_text(s).empty());
+    EXPECT_NE(render_text(s).find("rate/cfg Hz"), std::string::npos);
+    // The final snapshot reads for the whole run: totals, not the window.
+    Json fin = s;
+    fin["final"] = true;
+    fin["topics"][0]["samples_total"] = 4321;
+    const std::string whole = render_text(fin);
+    EXPECT_NE(whole.find("TOPICS (whole run)"), std::string::npos) << whole;
+    EXPECT_NE(whole.find("4321"), std::string::npos) << whole;
+    EXPECT_EQ(whole.find("rate/cfg Hz"), std::string::npos) << whole;
 
     RunOptions ro;
     ro.duration_s = 0.3;

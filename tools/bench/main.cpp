@@ -434,8 +434,10 @@ int main(int argc, char** argv) {
   if (!no_monitor) {
     std::cout << "\n== (d) hil monitor's cost: the real-time rig's loop latency with and without it attached ==\n";
     const fs::path js = work / "bench_monitor.json";
+    // The rig's cyclic and DDS threads as (a)'s ring and the real-time rig of (b) run them.
     std::vector<std::string> args = {(bin / "bench_monitor").string(), "--out", js.string(), "--cycles",
-                                     std::to_string(monitor_cycles), "--phase-s", fmt(-1, monitor_phase_s)};
+                                     std::to_string(monitor_cycles), "--phase-s", fmt(-1, monitor_phase_s),
+                                     "--set", "realtime.sched_fifo_priority=" + std::to_string(raw_fifo)};
     if (domain >= 0) args.insert(args.end(), {"--domain", std::to_string(domain)});
     const int rc = run(args, work / "bench_monitor.log", true);
     const auto j = read_json(js);

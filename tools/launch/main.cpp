@@ -60,6 +60,8 @@ fs::path self_dir(const char* argv0) {
 constexpr int kLockstepObserverDepth = 4096;
 /// The process hil launch adds for a rig file's `record: {enabled: true}`.
 constexpr const char* kRecorderName = "recorder";
+/// The process hil launch adds for --monitor-summary.
+constexpr const char* kMonitorName = "monitor";
 
 bool is_executable(const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; }
 
@@ -123,6 +125,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   std::string out_csv;
   std::string metrics_path;
+  std::string monitor_summary;
   bool print_scenario = false;
   bool no_collect = false;
   bool loop_latency = false;
@@ -136,6 +139,9 @@ int main(int argc, char** argv) {
   cli.add_option("--out,-o", out_csv, "run CSV of the collected run (the columns of `hil sim --out`)");
   cli.add_option("--metrics,-m", metrics_path,
                  "metrics JSON (as `hil sim --metrics`, plus the rig's supervision; with --no-collect only the latter)");
+  cli.add_option("--monitor-summary", monitor_summary,
+                 "run hil-monitor beside the rig from its start (process \"monitor\", nice 19, not part of the loop) "
+                 "and write its final snapshot of the run to this JSON file; its final view is in the log");
   cli.add_flag("--print-scenario", print_scenario, "print the resolved scenario file of the rig and exit");
   cli.add_flag("--no-collect", no_collect,
                "do not collect the run (no rows, no ride metrics; timing.observers unchanged): the least load");
@@ -235,6 +241,30 @@ int main(int argc, char** argv) {
       }
       s.args.insert(s.args.end(), p.args.begin(), p.args.end());
       specs.push_back(std::move(s));
+    }
+    // --monitor-summary: hil-monitor as an auxiliary process, started first
+    // (a participant that joins a running rig late can miss it: see
+    // docs/monitoring.md), stopped once the rig's processes are done; on
+    // SIGTERM it prints its final view and writes the summary.
+    if (!monitor_summary.empty()) {
+      for (const auto& p : rig.processes) {
+        if (p.name == kMonitorName) {
+          throw hil::ConfigError(rig.source + ": processes." + kMonitorName +
+                                 ": the name is taken by --monitor-summary (rename the process)");
+        }
+      }
+      hil::rig::ProcessConfig mp;
+      mp.name = kMonitorName;
+      mp.executable = "hil-monitor";
+      hil::launch::ChildSpec s;
+      s.name = mp.name;
+      s.path = resolve_executable(mp, bin_dir, rig);
+      s.rig_service = false;
+      s.args = {"--rig", rig_abs, "--name", mp.name};
+      for (const auto& o : overrides) s.args.insert(s.args.end(), {"--set", o});
+      s.args.insert(s.args.end(), {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()});
+      if (level_opt->count() > 0) s.args.insert(s.args.end(), {"--log-level", log_level});
+      specs.insert(specs.begin(), std::move(s));
     }
     // A rig of auxiliary programs only (no hil-* service): each counts as one.
     if (std::none_of(specs.begin(), specs.end(), [](const auto& s) { return s.rig_service; })) {
@@ -583,6 +613,7 @@ int main(int argc, char** argv) {
       const double sim_s = static_cast<double>(counts.rows) * rig.period_s();
       j["real_time_factor"] = loop_wall_s > 0 ? sim_s / loop_wall_s : 0.0;
       if (!out_csv.empty()) j["csv"] = out_csv;
+      if (!monitor_summary.empty()) j["monitor_summary"] = monitor_summary;
       j["rig"] = rig.source;
       j["rig_name"] = rig.name;
       j["mode"] = std::string(hil::rig::to_string(rig.mode));

@@ -107,11 +107,13 @@ int main(int argc, char** argv) {
   cli.add_flag("--loop-only", loop_only,
                "read only sensor_frame, valve_command and the supervision topics (cheaper; no rate/latency of the "
                "other data topics, no z_s/f_a/f_d charts)");
-  int nice_level = 0;
+  // An observer must not perturb what it observes: by default the monitor
+  // yields the CPU to the rig (measured: +6 % loop p99 at nice 0, -2 % at 19).
+  int nice_level = 19;
   cli.add_option("--nice", nice_level,
                  "run at this nice level (0..19; set before any DDS thread starts, so they all inherit it): an "
-                 "observer that yields the CPU to the rig, at the price of its own reception timestamps when both "
-                 "cores are busy")
+                 "observer that yields the CPU to the rig, at the price of its own reception timestamps (topic "
+                 "latency, not the loop's, which uses source timestamps) when every core is busy; 0: normal priority")
       ->capture_default_str()
       ->check(CLI::Range(0, 19));
   cli.add_option("--log-level", log_level, hil::app::kLogLevels)->capture_default_str();

@@ -50,9 +50,8 @@ std::string endpoints(const Json& list) {
 
 }  // namespace
 
-std::string render_text(const Json& s, int width) {
+std::string render_text(const Json& s) {
   std::ostringstream o;
-  const auto w = static_cast<std::size_t>(std::max(width, 80));
   const Json& rig = s["rig"];
   o << "hil monitor  rig " << str(rig["name"]) << " (" << str(rig["mode"]) << ", domain "
     << fmt_num(rig["domain_id"]) << ", " << fmt_num(rig["rate_hz"]) << " Hz)   uptime " << fmt_num(s["uptime_s"], 1)
@@ -105,16 +104,21 @@ std::string render_text(const Json& s, int width) {
     o << "  (no joined frame yet)\n";
   }
 
-  o << "\nTOPICS" << std::string(w > 100 ? 0 : 0, ' ') << "\n";
-  o << "  " << pad("topic", 15) << pad("writers -> readers", 44) << pad("rate/cfg Hz", 13)
+  // The final snapshot (end of a run, --summary-out) is read for the whole
+  // run: samples and latency since the start instead of the last window.
+  const bool whole_run = s.contains("final") && s["final"].is_boolean() && s["final"].get<bool>();
+  o << "\nTOPICS" << (whole_run ? " (whole run)" : "") << "\n";
+  o << "  " << pad("topic", 15) << pad("writers -> readers", 44) << pad(whole_run ? "samples" : "rate/cfg Hz", 13)
     << pad("latency p50/p99/max", 26) << pad("dl miss o/r", 12) << pad("lost", 6) << "live\n";
   for (const auto& t : s["topics"]) {
     const std::string wr = endpoints(t["writers"]) + " -> " + endpoints(t["readers"]);
-    const std::string rate = fmt_num(t["rate_hz"]) + "/" + fmt_num(t["configured_rate_hz"]);
-    const Json& l = t["latency_us"];
+    const std::string rate = whole_run ? fmt_num(t["samples_total"])
+                                       : fmt_num(t["rate_hz"]) + "/" + fmt_num(t["configured_rate_hz"]);
+    const Json& l = whole_run ? t["latency_total_us"] : t["latency_us"];
     const std::string lat = fmt_us(l["p50_us"]) + "/" + fmt_us(l["p99_us"]) + "/" + fmt_us(l["max_us"]);
-    const std::string dl =
-        fmt_num(t["deadline_missed"]["offered"]) + "/" + fmt_num(t["deadline_missed"]["requested"]);
+    const char* off = whole_run ? "offered_total" : "offered";
+    const char* req = whole_run ? "requested_total" : "requested";
+    const std::string dl = fmt_num(t["deadline_missed"][off]) + "/" + fmt_num(t["deadline_missed"][req]);
     const auto lost = t["lost"]["monitor_gaps"].get<std::uint64_t>() + t["lost"]["monitor_lost"].get<std::uint64_t>();
     const std::string live = t["liveliness_lost"].get<std::uint64_t>() > 0 ? "LOST x" + fmt_num(t["liveliness_lost"])
                                                                             : "ok";
