@@ -65,15 +65,17 @@ class PlantService {
   }
 
  private:
-  /// Samples step k and publishes truth, road and frame (in that order).
+  /// Samples step k and publishes frame, truth and road (in that order: the
+  /// frame starts the loop, the other two only feed observers, so they are
+  /// written while ingest works on the frame).
   void publish(std::uint64_t k, std::int64_t stamp_ns) noexcept {
     plant_.sample(k, stamp_ns, truth_, road_, frame_);
+    tr::to_idl(frame_, frame_idl_);
+    frame_w_.write(frame_idl_);
     tr::to_idl(truth_, truth_idl_);
     tr::to_idl(road_, road_idl_);
-    tr::to_idl(frame_, frame_idl_);
     truth_w_.write(truth_idl_);
     road_w_.write(road_idl_);
-    frame_w_.write(frame_idl_);
   }
 
   /// Ends step k: the safe-state decision, the plant's advance, the stats.
