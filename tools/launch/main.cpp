@@ -186,24 +186,40 @@ int main(int argc, char** argv) {
     hil::app::install_stop_handlers();
     std::signal(SIGPIPE, SIG_IGN);
     if (rig.processes.empty()) throw hil::ConfigError(rig.source + ": processes: the rig has no process to launch");
+    // Processes the launcher adds itself, started first, under names a rig
+    // file must leave free.
+    auto add_own_process = [&](const char* name, const char* executable, std::vector<std::string> args,
+                               const char* taken_by) {
+      for (const auto& p : rig.processes) {
+        if (p.name == name) {
+          throw hil::ConfigError(rig.source + ": processes." + name + ": the name is taken by " + taken_by +
+                                 " (rename the process)");
+        }
+      }
+      hil::rig::ProcessConfig own;
+      own.name = name;
+      own.executable = executable;
+      own.args = std::move(args);
+      rig.processes.insert(rig.processes.begin(), std::move(own));
+    };
     // `record: {enabled: true, ...}`: hil-record joins the rig as process
-    // "recorder", started first; the block is checked here (and again by
-    // hil-record, which reads it from the rig file), so a bad key starts nothing.
+    // "recorder"; the block is checked here (and again by hil-record, which
+    // reads it from the rig file), so a bad key starts nothing.
     if (rig.record && !rig.record.IsNull()) {
       const auto rc = hil::recording::RecordConfig::parse(rig.record, rig.source);
       if (rc.enabled) {
-        for (const auto& p : rig.processes) {
-          if (p.name == kRecorderName) {
-            throw hil::ConfigError(rig.source + ": processes." + kRecorderName +
-                                   ": the name is taken by record.enabled (rename the process)");
-          }
-        }
-        hil::rig::ProcessConfig recorder;
-        recorder.name = kRecorderName;
-        recorder.executable = "hil-record";
-        rig.processes.insert(rig.processes.begin(), recorder);
+        add_own_process(kRecorderName, "hil-record", {}, "record.enabled");
         records = true;
       }
+    }
+    // --monitor-summary: hil-monitor as process "monitor", outside the loop,
+    // from the start (a participant that joins a running rig late can miss
+    // it: docs/monitoring.md); stopped once the rig's processes are done, it
+    // prints its final view and writes the summary on SIGTERM.
+    if (!monitor_summary.empty()) {
+      add_own_process(kMonitorName, "hil-monitor",
+                      {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()},
+                      "--monitor-summary");
     }
     // Passive readers every writer waits for (so they see frame 0): the
     // collector and the recorder.
@@ -225,8 +241,8 @@ int main(int argc, char** argv) {
       const std::string file = fs::path(s.path).filename().string();
       const bool hil_program = file.rfind("hil-", 0) == 0;  // takes --rig/--name/--set
       // Auxiliary (never ends on its own; stopped once the rig's processes are done):
-      // a program that is not ours, and the discovery server.
-      s.rig_service = hil_program && file != "hil-discovery-server";
+      // a program that is not ours, the discovery server and the monitor.
+      s.rig_service = hil_program && file != "hil-discovery-server" && file != "hil-monitor";
       if (hil_program) {
         s.args = {"--rig", rig_abs, "--name", p.name};
         for (const auto& o : overrides) s.args.insert(s.args.end(), {"--set", o});
@@ -241,30 +257,6 @@ int main(int argc, char** argv) {
       }
       s.args.insert(s.args.end(), p.args.begin(), p.args.end());
       specs.push_back(std::move(s));
-    }
-    // --monitor-summary: hil-monitor as an auxiliary process, started first
-    // (a participant that joins a running rig late can miss it: see
-    // docs/monitoring.md), stopped once the rig's processes are done; on
-    // SIGTERM it prints its final view and writes the summary.
-    if (!monitor_summary.empty()) {
-      for (const auto& p : rig.processes) {
-        if (p.name == kMonitorName) {
-          throw hil::ConfigError(rig.source + ": processes." + kMonitorName +
-                                 ": the name is taken by --monitor-summary (rename the process)");
-        }
-      }
-      hil::rig::ProcessConfig mp;
-      mp.name = kMonitorName;
-      mp.executable = "hil-monitor";
-      hil::launch::ChildSpec s;
-      s.name = mp.name;
-      s.path = resolve_executable(mp, bin_dir, rig);
-      s.rig_service = false;
-      s.args = {"--rig", rig_abs, "--name", mp.name};
-      for (const auto& o : overrides) s.args.insert(s.args.end(), {"--set", o});
-      s.args.insert(s.args.end(), {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()});
-      if (level_opt->count() > 0) s.args.insert(s.args.end(), {"--log-level", log_level});
-      specs.insert(specs.begin(), std::move(s));
     }
     // A rig of auxiliary programs only (no hil-* service): each counts as one.
     if (std::none_of(specs.begin(), specs.end(), [](const auto& s) { return s.rig_service; })) {
