@@ -84,6 +84,15 @@ struct Sink {
   }
 };
 
+/// Median time between consecutive receptions [s].
+double median_interval_s(const std::vector<Received>& got) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k < got.size(); ++k) d.push_back(std::chrono::duration<double>(got[k].at - got[k - 1].at).count());
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
 TEST(Replay, TimingWindowLoopRemapStep) {
   transport::set_intraprocess_delivery(false);
   const auto dir = temp_dir("replay");
@@ -115,6 +124,7 @@ TEST(Replay, TimingWindowLoopRemapStep) {
     };
 
     // 1. Original timing, source timestamps preserved.
+    double median_1x_s = 0.0;
     {
       ReplayControl c;
       const auto st = replay({}, c);
@@ -128,9 +138,13 @@ TEST(Replay, TimingWindowLoopRemapStep) {
         EXPECT_EQ(got[k].frame, k);
         EXPECT_EQ(got[k].source_ns, 700 + static_cast<std::int64_t>(k) * 123) << "source timestamp kept";
       }
-      const double span = std::chrono::duration<double>(got.back().at - got.front().at).count();
-      EXPECT_NEAR(span, 0.495, 0.15);
+      // Paced on an absolute clock: the run cannot end before the window has
+      // elapsed; the receiver's median interval is the recorded 5 ms (a
+      // median, so a loaded machine's stalls and catch-up bursts do not move it).
       EXPECT_NEAR(st.window_s, 0.495, 1e-6);
+      EXPECT_GE(st.wall_s, st.window_s - 1e-3);
+      median_1x_s = median_interval_s(got);
+      EXPECT_NEAR(median_1x_s, 0.005, 0.002);
       // The replayer's own measure of its timing (loose: a loaded 2-core machine).
       EXPECT_LT(st.interval_err_p50_ns, 1'000'000);
     }
@@ -141,9 +155,10 @@ TEST(Replay, TimingWindowLoopRemapStep) {
       ReplayControl c;
       const auto st = replay(o, c);
       EXPECT_EQ(st.published, 150U);
-      EXPECT_NEAR(st.wall_s, 0.25, 0.15);
+      EXPECT_GE(st.wall_s, st.window_s / 2.0 - 1e-3);
       ASSERT_TRUE(states.wait_for(100, 5s));
-      states.take();
+      // Twice as fast: half the interval of the 1x run, measured the same way.
+      EXPECT_NEAR(median_interval_s(states.take()) / median_1x_s, 0.5, 0.15);
       demands.wait_for(50, 5s);
       demands.take();
     }

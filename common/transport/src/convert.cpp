@@ -30,138 +30,39 @@ void from_idl(const hil_idl::SensorFrame& in, hil::SensorFrame& out) noexcept {
   for (std::size_t i = 0; i < hil::kSensorChannelCount; ++i) out.raw[i] = in.raw()[i];
 }
 
-void to_idl(const hil::PlantState& in, hil_idl::PlantState& out) noexcept {
-  to_idl(in.stamp, out.stamp());
-  out.t_s(in.t_s);
-  out.z_s_m(in.z_s_m);
-  out.dz_s_mps(in.dz_s_mps);
-  out.ddz_s_mps2(in.ddz_s_mps2);
-  out.z_u_m(in.z_u_m);
-  out.dz_u_mps(in.dz_u_mps);
-  out.ddz_u_mps2(in.ddz_u_mps2);
-  out.f_a_n(in.f_a_n);
-  out.x_sp_m(in.x_sp_m);
-  out.valid(in.valid);
-  out.reject_mask(in.reject_mask);
-}
-void from_idl(const hil_idl::PlantState& in, hil::PlantState& out) noexcept {
-  from_idl(in.stamp(), out.stamp);
-  out.t_s = in.t_s();
-  out.z_s_m = in.z_s_m();
-  out.dz_s_mps = in.dz_s_mps();
-  out.ddz_s_mps2 = in.ddz_s_mps2();
-  out.z_u_m = in.z_u_m();
-  out.dz_u_mps = in.dz_u_mps();
-  out.ddz_u_mps2 = in.ddz_u_mps2();
-  out.f_a_n = in.f_a_n();
-  out.x_sp_m = in.x_sp_m();
-  out.valid = in.valid();
-  out.reject_mask = in.reject_mask();
-}
+// The scalar fields each pair of structs shares, by name (the IDL's accessor
+// and the signal struct's member carry the same name). One list drives both
+// directions, so they cannot disagree about a field.
+#define HIL_PLANT_STATE_FIELDS(F) \
+  F(t_s) F(z_s_m) F(dz_s_mps) F(ddz_s_mps2) F(z_u_m) F(dz_u_mps) F(ddz_u_mps2) F(f_a_n) F(x_sp_m) F(valid) F(reject_mask)
+#define HIL_PLANT_TRUTH_FIELDS(F)                                                                                   \
+  F(t_s) F(z_r_m) F(dz_r_mps) F(z_s_m) F(dz_s_mps) F(ddz_s_mps2) F(z_u_m) F(dz_u_mps) F(ddz_u_mps2) F(f_a_n) \
+      F(x_sp_m) F(x_v_m) F(i_sv_applied_m) F(tyre_load_n)
+#define HIL_ROAD_SAMPLE_FIELDS(F) F(t_s) F(z_r_m) F(dz_r_mps)
+#define HIL_FORCE_DEMAND_FIELDS(F) F(f_d_n) F(df_d_nps) F(ddf_d_nps2) F(s) F(saturated)
+#define HIL_VALVE_COMMAND_FIELDS(F) F(i_sv_m) F(s_f_nps) F(limited)
+#define HIL_GAINS_FIELDS(F) \
+  F(gains_seq) F(lambda1) F(lambda2) F(lambda3) F(lambda4) F(lambda5) F(eps_force) F(phi_force) F(eps_valve) F(phi_valve)
 
-void to_idl(const hil::PlantTruth& in, hil_idl::PlantTruth& out) noexcept {
-  to_idl(in.stamp, out.stamp());
-  out.t_s(in.t_s);
-  out.z_r_m(in.z_r_m);
-  out.dz_r_mps(in.dz_r_mps);
-  out.z_s_m(in.z_s_m);
-  out.dz_s_mps(in.dz_s_mps);
-  out.ddz_s_mps2(in.ddz_s_mps2);
-  out.z_u_m(in.z_u_m);
-  out.dz_u_mps(in.dz_u_mps);
-  out.ddz_u_mps2(in.ddz_u_mps2);
-  out.f_a_n(in.f_a_n);
-  out.x_sp_m(in.x_sp_m);
-  out.x_v_m(in.x_v_m);
-  out.i_sv_applied_m(in.i_sv_applied_m);
-  out.tyre_load_n(in.tyre_load_n);
-}
-void from_idl(const hil_idl::PlantTruth& in, hil::PlantTruth& out) noexcept {
-  from_idl(in.stamp(), out.stamp);
-  out.t_s = in.t_s();
-  out.z_r_m = in.z_r_m();
-  out.dz_r_mps = in.dz_r_mps();
-  out.z_s_m = in.z_s_m();
-  out.dz_s_mps = in.dz_s_mps();
-  out.ddz_s_mps2 = in.ddz_s_mps2();
-  out.z_u_m = in.z_u_m();
-  out.dz_u_mps = in.dz_u_mps();
-  out.ddz_u_mps2 = in.ddz_u_mps2();
-  out.f_a_n = in.f_a_n();
-  out.x_sp_m = in.x_sp_m();
-  out.x_v_m = in.x_v_m();
-  out.i_sv_applied_m = in.i_sv_applied_m();
-  out.tyre_load_n = in.tyre_load_n();
-}
+#define HIL_FIELD_TO_IDL(name) out.name(in.name);
+#define HIL_FIELD_FROM_IDL(name) out.name = in.name();
 
-void to_idl(const hil::RoadSample& in, hil_idl::RoadSample& out) noexcept {
-  to_idl(in.stamp, out.stamp());
-  out.t_s(in.t_s);
-  out.z_r_m(in.z_r_m);
-  out.dz_r_mps(in.dz_r_mps);
-}
-void from_idl(const hil_idl::RoadSample& in, hil::RoadSample& out) noexcept {
-  from_idl(in.stamp(), out.stamp);
-  out.t_s = in.t_s();
-  out.z_r_m = in.z_r_m();
-  out.dz_r_mps = in.dz_r_mps();
-}
+/// to_idl / from_idl of a stamped type from its field list.
+#define HIL_STAMPED_CONVERSIONS(Type, FIELDS)                                 \
+  void to_idl(const hil::Type& in, hil_idl::Type& out) noexcept {             \
+    to_idl(in.stamp, out.stamp());                                            \
+    FIELDS(HIL_FIELD_TO_IDL)                                                  \
+  }                                                                           \
+  void from_idl(const hil_idl::Type& in, hil::Type& out) noexcept {           \
+    from_idl(in.stamp(), out.stamp);                                          \
+    FIELDS(HIL_FIELD_FROM_IDL)                                                \
+  }
 
-void to_idl(const hil::ForceDemand& in, hil_idl::ForceDemand& out) noexcept {
-  to_idl(in.stamp, out.stamp());
-  out.f_d_n(in.f_d_n);
-  out.df_d_nps(in.df_d_nps);
-  out.ddf_d_nps2(in.ddf_d_nps2);
-  out.s(in.s);
-  out.saturated(in.saturated);
-}
-void from_idl(const hil_idl::ForceDemand& in, hil::ForceDemand& out) noexcept {
-  from_idl(in.stamp(), out.stamp);
-  out.f_d_n = in.f_d_n();
-  out.df_d_nps = in.df_d_nps();
-  out.ddf_d_nps2 = in.ddf_d_nps2();
-  out.s = in.s();
-  out.saturated = in.saturated();
-}
-
-void to_idl(const hil::ValveCommand& in, hil_idl::ValveCommand& out) noexcept {
-  to_idl(in.stamp, out.stamp());
-  out.i_sv_m(in.i_sv_m);
-  out.s_f_nps(in.s_f_nps);
-  out.limited(in.limited);
-}
-void from_idl(const hil_idl::ValveCommand& in, hil::ValveCommand& out) noexcept {
-  from_idl(in.stamp(), out.stamp);
-  out.i_sv_m = in.i_sv_m();
-  out.s_f_nps = in.s_f_nps();
-  out.limited = in.limited();
-}
-
-void to_idl(const hil::Gains& in, hil_idl::Gains& out) noexcept {
-  out.gains_seq(in.gains_seq);
-  to_idl(in.stamp, out.stamp());
-  out.lambda1(in.lambda1);
-  out.lambda2(in.lambda2);
-  out.lambda3(in.lambda3);
-  out.lambda4(in.lambda4);
-  out.lambda5(in.lambda5);
-  out.eps_force(in.eps_force);
-  out.phi_force(in.phi_force);
-  out.eps_valve(in.eps_valve);
-  out.phi_valve(in.phi_valve);
-}
-void from_idl(const hil_idl::Gains& in, hil::Gains& out) noexcept {
-  out.gains_seq = in.gains_seq();
-  from_idl(in.stamp(), out.stamp);
-  out.lambda1 = in.lambda1();
-  out.lambda2 = in.lambda2();
-  out.lambda3 = in.lambda3();
-  out.lambda4 = in.lambda4();
-  out.lambda5 = in.lambda5();
-  out.eps_force = in.eps_force();
-  out.phi_force = in.phi_force();
-  out.eps_valve = in.eps_valve();
-  out.phi_valve = in.phi_valve();
-}
+HIL_STAMPED_CONVERSIONS(PlantState, HIL_PLANT_STATE_FIELDS)
+HIL_STAMPED_CONVERSIONS(PlantTruth, HIL_PLANT_TRUTH_FIELDS)
+HIL_STAMPED_CONVERSIONS(RoadSample, HIL_ROAD_SAMPLE_FIELDS)
+HIL_STAMPED_CONVERSIONS(ForceDemand, HIL_FORCE_DEMAND_FIELDS)
+HIL_STAMPED_CONVERSIONS(ValveCommand, HIL_VALVE_COMMAND_FIELDS)
+HIL_STAMPED_CONVERSIONS(Gains, HIL_GAINS_FIELDS)
 
 }  // namespace hil::transport
