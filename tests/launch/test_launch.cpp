@@ -277,11 +277,11 @@ TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
   const auto dir = temp_dir("monitor_summary");
   const fs::path summary = dir / "monitor.json";
   const auto r = run(launch(kDefaultRig, 213,
-                            {"--set", "scenario.duration=2", "--out", (dir / "rig.csv").string(), "--metrics",
+                            {"--out", (dir / "rig.csv").string(), "--metrics",
                              (dir / "m.json").string(), "--monitor-summary", summary.string()}),
                      dir / "launch.log");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("rows: 2000 of 2000 collected"), std::string::npos) << "the monitor is outside the loop";
+  EXPECT_NE(r.output.find("rows: 7000 of 7000 collected"), std::string::npos) << "the monitor is outside the loop";
   EXPECT_NE(r.output.find("[monitor]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("TOPICS (whole run)"), std::string::npos) << "its final view, forwarded\n" << r.output;
   EXPECT_NE(r.output.find("exit 0 (stopped)"), std::string::npos) << "stopped by the launcher, not failed";
@@ -297,15 +297,16 @@ TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
     EXPECT_TRUE(names.count(p)) << p << " missing from the summary";
   }
   // The monitor reads best effort beside the loop and nobody waits for it to
-  // match (2 s of rig time leave it room on a loaded machine): up to the
-  // run's 2000 frames.
+  // match (the whole 7 s scenario, ~5 s of wall time, leaves it room on a
+  // loaded machine; it failed to see a 2 s run under ctest -j2): up to the
+  // run's 7000 frames.
   const auto loop_n = j["metrics"]["loop_samples"].get<std::uint64_t>();
   EXPECT_GT(loop_n, 0U);
-  EXPECT_LE(loop_n, 2000U);
+  EXPECT_LE(loop_n, 7000U);
   for (const auto& t : j["topics"]) {
     if (t["key"] == "sensor_frame" || t["key"] == "valve_command") {
       EXPECT_GT(t["samples_total"].get<std::uint64_t>(), 0U) << t["key"];
-      EXPECT_LE(t["samples_total"].get<std::uint64_t>(), 2000U) << t["key"];
+      EXPECT_LE(t["samples_total"].get<std::uint64_t>(), 7000U) << t["key"];
     }
   }
   EXPECT_EQ(load_json(dir / "m.json")["monitor_summary"], summary.string());

@@ -216,10 +216,13 @@ int main(int argc, char** argv) {
     // from the start (a participant that joins a running rig late can miss
     // it: docs/monitoring.md); stopped once the rig's processes are done, it
     // prints its final view and writes the summary on SIGTERM.
+    // Lockstep: normal priority (not the monitor's nice 19), since there is no
+    // deadline to protect and a niced monitor on a busy machine can miss a
+    // run that lasts a few seconds.
     if (!monitor_summary.empty()) {
-      add_own_process(kMonitorName, "hil-monitor",
-                      {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()},
-                      "--monitor-summary");
+      std::vector<std::string> args = {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()};
+      if (rig.mode == hil::rig::TimingMode::lockstep) args.insert(args.end(), {"--nice", "0"});
+      add_own_process(kMonitorName, "hil-monitor", std::move(args), "--monitor-summary");
     }
     // Passive readers every writer waits for (so they see frame 0): the
     // collector and the recorder.
