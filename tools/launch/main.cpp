@@ -140,8 +140,9 @@ int main(int argc, char** argv) {
   cli.add_option("--metrics,-m", metrics_path,
                  "metrics JSON (as `hil sim --metrics`, plus the rig's supervision; with --no-collect only the latter)");
   cli.add_option("--monitor-summary", monitor_summary,
-                 "run hil-monitor beside the rig from its start (process \"monitor\", nice 19, not part of the loop) "
-                 "and write its final snapshot of the run to this JSON file; its final view is in the log");
+                 "run hil-monitor beside the rig from its start (process \"monitor\", outside the loop; nice 19 in "
+                 "real time, normal priority in lockstep) and write its final snapshot of the run to this JSON "
+                 "file; its final view is in the log");
   cli.add_flag("--print-scenario", print_scenario, "print the resolved scenario file of the rig and exit");
   cli.add_flag("--no-collect", no_collect,
                "do not collect the run (no rows, no ride metrics; timing.observers unchanged): the least load");
