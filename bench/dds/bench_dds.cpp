@@ -82,22 +82,23 @@ int g_fifo_priority = 0;         // SCHED_FIFO for the ring's cyclic threads (0:
 int g_dds_thread_priority = -1;  // SCHED_FIFO for every other thread (-1: as g_fifo_priority)
 bool g_best_effort = false;      // BEST_EFFORT instead of the rig's RELIABLE
 
-/// SCHED_FIFO for the calling thread (if `cyclic`) and for Fast DDS's
-/// threads, as the rig's services do (hil::rig::apply_realtime): call it once
-/// the ring member's entities exist.
-void enter_fifo(bool cyclic) {
-  const int dds = g_dds_thread_priority < 0 ? g_fifo_priority : g_dds_thread_priority;
-  if (dds > 0) {
-    const hil::rig::ThreadPromotion t = hil::rig::set_other_threads_fifo(dds);
-    if (t.refused > 0) std::fprintf(stderr, "bench_dds: SCHED_FIFO %d refused for DDS threads (%s)\n", dds, t.error.c_str());
-  }
-  if (!cyclic || g_fifo_priority <= 0) return;
-  sched_param sp{};
-  sp.sched_priority = g_fifo_priority;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
-    std::fprintf(stderr, "bench_dds: SCHED_FIFO %d refused (running on normal scheduling)\n", g_fifo_priority);
-  }
+/// The rig's real-time set-up, the same call its services make
+/// (hil::rig::apply_realtime): SCHED_FIFO for the calling thread and every
+/// other thread of the process (Fast DDS's). Call it once the ring member's
+/// entities exist.
+void enter_fifo() {
+  hil::rig::RealtimeConfig c;
+  c.sched_fifo_priority = g_fifo_priority;
+  c.dds_thread_priority = g_dds_thread_priority;
+  for (const auto& w : hil::rig::apply_realtime(c, -1).warnings) std::fprintf(stderr, "bench_dds: %s\n", w.c_str());
 }
+
+/// The calling thread back to normal scheduling (between benchmarks).
+void leave_fifo() {
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+}
+
 std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -335,7 +336,7 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
     for (int w = 0; w < 100; ++w) origin.round_trip(++k, listener_mode);
     const auto period_ns = static_cast<std::int64_t>(1e9 / g_rate_hz);
     rtt.reserve(static_cast<std::size_t>(state.max_iterations));
-    enter_fifo(true);
+    enter_fifo();
     std::int64_t tick = now_ns() + period_ns;
     for (auto _ : state) {
       sleep_until_ns(tick);
@@ -351,8 +352,7 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
       const std::int64_t now = now_ns();
       if (tick < now) tick = now + period_ns;  // fell behind: no burst to catch up
     }
-    sched_param normal{};
-    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    leave_fifo();
   }
   stop_children(children);
   report(state, rtt, timeouts);
@@ -362,10 +362,10 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
   RingNode node(index - 1, index % hops, listener_mode);
   node.matched(1, 1, std::chrono::seconds(30));
   if (listener_mode) {
-    enter_fifo(false);
+    enter_fifo();
     while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   } else {
-    enter_fifo(true);
+    enter_fifo();
     node.forward_loop();
   }
   return 0;
@@ -374,7 +374,7 @@ int dds_forwarder(int index, int hops, bool listener_mode) {
 // ---- the pipe ring -------------------------------------------------------------
 
 int pipe_member() {
-  enter_fifo(true);
+  enter_fifo();
   std::uint64_t v = 0;
   while (!g_stop.load()) {
     pollfd pf{STDIN_FILENO, POLLIN, 0};
@@ -397,8 +397,7 @@ void BM_PipeRing(benchmark::State& state, int hops) {
   }
   std::vector<pid_t> children;
   for (int i = 1; i < hops; ++i) {
-    children.push_back(spawn({self_exe(), "--hil_pipe_member", "--hil_fifo_priority=" + std::to_string(g_fifo_priority),
-                              "--hil_dds_thread_priority=0"},
+    children.push_back(spawn({self_exe(), "--hil_pipe_member", "--hil_fifo_priority=" + std::to_string(g_fifo_priority)},
                              p[static_cast<std::size_t>(i - 1)][0],
                              p[static_cast<std::size_t>(i)][1]));
   }
@@ -430,11 +429,7 @@ void BM_PipeRing(benchmark::State& state, int hops) {
     stop_children(children);
     return;
   }
-  {
-    sched_param sp{};
-    sp.sched_priority = g_fifo_priority;
-    if (g_fifo_priority > 0) pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  }
+  enter_fifo();
   std::int64_t tick = now_ns() + period_ns;
   for (auto _ : state) {
     sleep_until_ns(tick);
@@ -453,8 +448,7 @@ void BM_PipeRing(benchmark::State& state, int hops) {
     const std::int64_t now = now_ns();
     if (tick < now) tick = now + period_ns;
   }
-  sched_param normal{};
-  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  leave_fifo();
   for (auto& fd : p) {
     close(fd[0]);
     close(fd[1]);
