@@ -56,9 +56,11 @@ void BM_Paper7s_OpenLoopActuator(benchmark::State& s) {
 }
 void BM_Paper7s_FixedCascade(benchmark::State& s) { run_scenario(s, {"controller.mode=fixed"}); }
 
-/// Baseline: the plant alone, 7000 advances of 1 ms (70 000 RK4 sub-steps).
-void BM_Paper7s_PlantOnly(benchmark::State& state) {
+/// Baseline: the plant alone, 7000 advances of 1 ms (70 000 RK4 sub-steps),
+/// on road 1 and on the step road (no trigonometry: the road's share).
+void plant_only(benchmark::State& state, hil::road::RoadType type) {
   hil::road::RoadParams rp;
+  rp.type = type;
   const auto road = hil::road::make_road(rp);
   hil::model::PlantParams pp;
   hil::model::QuarterCarPlant plant(pp, *road);
@@ -72,7 +74,11 @@ void BM_Paper7s_PlantOnly(benchmark::State& state) {
   state.counters["rt_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
+void BM_Paper7s_PlantOnly(benchmark::State& s) { plant_only(s, hil::road::RoadType::paper1); }
+void BM_StepRoad7s_PlantOnly(benchmark::State& s) { plant_only(s, hil::road::RoadType::step); }
+
 BENCHMARK(BM_Paper7s_PlantOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepRoad7s_PlantOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Paper7s_Passive)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Paper7s_OpenLoopActuator)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Paper7s_FixedCascade)->Unit(benchmark::kMillisecond);

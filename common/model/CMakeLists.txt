@@ -6,3 +6,8 @@ add_library(hil_model
 hil_target_defaults(hil_model)
 target_include_directories(hil_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_model PUBLIC hil_core hil_road Eigen3::Eigen)
+# The integrator's inner loop (bench_sim, issue 2): GCC's SLP vectoriser packs
+# pairs of states into one register and unpacks them again on the serial chain
+# (passive 3.65 -> 3.10 ms per simulated 7 s without it, side by side), and
+# sqrt need not set errno (nothing reads it). Neither changes a result.
+set_source_files_properties(src/quarter_car_plant.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-math-errno")

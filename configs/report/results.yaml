@@ -151,3 +151,40 @@ tables:
         scenario: ../scenarios/iso8608_c.yaml
         overrides: [controller.model_error.tau=0.5]
         omit: [passive]
+
+  - title: Best fixed gains per road
+    description: |
+      Each road with the fixed cascade gains `hil tune` found for it (Nelder–Mead over all nine
+      gains, `configs/gains/best_*.yaml`, how each was made in `docs/control-results.md`): the best
+      fixed-gain result this structure reached. The printed paper roads use the gains tuned on their
+      filtered versions. Only the bump reaches the issue's 40 % of passive; on the others the time
+      at the force limit and docs/control-results.md's feasibility analysis (the valve passes
+      0.33 m/s of piston speed fully open; an ideal actuator gets 0–4 % of passive with the same
+      gains) show why the valve, not the gains, is the limit.
+    columns:
+      - label: passive
+        overrides: [controller.mode=passive]
+      - label: DSMC, best fixed gains for the road
+        overrides: [controller.mode=fixed]
+    roads:
+      - label: bump (best_bump)
+        scenario: ../scenarios/bump.yaml
+        overrides: [controller.gains_preset=best_bump]
+      - label: ISO 8608 C, 72 km/h (best_iso_raw)
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [controller.gains_preset=best_iso_raw]
+      - label: ISO 8608 C, tyre filter (best_iso)
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [road.filter.enabled=true, controller.gains_preset=best_iso]
+      - label: road 1, tyre filter (best_road1_f)
+        scenario: ../scenarios/paper_road1.yaml
+        overrides: [road.filter.enabled=true, controller.gains_preset=best_road1_f]
+      - label: road 1, printed (best_road1_f)
+        scenario: ../scenarios/paper_road1.yaml
+        overrides: [controller.gains_preset=best_road1_f]
+      - label: road 2 step, tyre filter (best_road2_f)
+        scenario: ../scenarios/paper_road2_step.yaml
+        overrides: [road.filter.enabled=true, controller.gains_preset=best_road2_f]
+      - label: road 2 step, printed (best_road2_f)
+        scenario: ../scenarios/paper_road2_step.yaml
+        overrides: [controller.gains_preset=best_road2_f]

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -221,6 +222,79 @@ TEST(QuarterCarPlant, BlockedActuatorWithLeakageMatchesIndependentQuadrature) {
     plant.advance(x0, t - steps * 1e-4);
     EXPECT_NEAR(plant.state()[kFa], level, 1e-6 * level) << "level " << level;
   }
+}
+
+/// One advance the textbook way, as a second method for the integrator: classic
+/// RK4 on plant_derivative() with Eigen vectors, the road sampled one instant at
+/// a time, the play memory frozen within each sub-step, then the limits
+/// projected (what quarter_car_plant.h documents). The plant evaluates eq. (4)
+/// from the previous stage's parts and the road in chunks; this does neither.
+PlantVector textbook_advance(const PlantParams& p, const road::Road& road, PlantVector x, double& x_v, double t0,
+                             double t1, double i_sv, int n) {
+  const double h = (t1 - t0) / n;
+  const double stroke = p.actuator.spool_stroke_m;
+  const double limit = p.actuator.force_limit_n();
+  for (int k = 0; k < n; ++k) {
+    const double ta = t0 + h * k;
+    const double tb = k + 1 == n ? t1 : t0 + h * (k + 1);
+    const double tm = ta + 0.5 * h;
+    const PlantVector k1 = plant_derivative(p, x, i_sv, road.sample(ta), x_v);
+    const PlantVector k2 = plant_derivative(p, x + 0.5 * h * k1, i_sv, road.sample(tm), x_v);
+    const PlantVector k3 = plant_derivative(p, x + 0.5 * h * k2, i_sv, road.sample(tm), x_v);
+    const PlantVector k4 = plant_derivative(p, x + h * k3, i_sv, road.sample(tb), x_v);
+    x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    x[kXsp] = std::clamp(x[kXsp], -stroke, stroke);
+    x[kFa] = p.actuator_active ? std::clamp(x[kFa], -limit, limit) : 0.0;
+    x_v = valve_opening_m(p.actuator, x_v, x[kXsp]);
+  }
+  return x;
+}
+
+TEST(QuarterCarPlant, IntegratorIsClassicRk4OverTheRightHandSide) {
+  // Random states (force anywhere in ±P_s A_p, a tenth of them on a limit),
+  // commands beyond the stroke, every switch combination; one 1 ms advance of
+  // 10 sub-steps from each. Agreement to rounding: the arrangements differ
+  // only in the order of floating-point operations.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RoughRoad road;
+  int cases = 0;
+  for (bool actuator : {true, false}) {
+    for (bool backlash : {true, false}) {
+      for (bool filter : {false, true}) {
+        PlantParams p;
+        p.actuator_active = actuator;
+        p.actuator.backlash_enabled = backlash;
+        p.road_filter.enabled = filter;
+        QuarterCarPlant plant(p, road);
+        const double limit = p.actuator.force_limit_n();
+        const double stroke = p.actuator.spool_stroke_m;
+        for (int c = 0; c < 400; ++c, ++cases) {
+          PlantVector x;
+          x << 0.1 * u(rng), 1.0 * u(rng), 0.05 * u(rng), 2.0 * u(rng), limit * u(rng), stroke * u(rng),
+              0.05 * u(rng), 1.0 * u(rng);
+          if (c % 10 == 0) x[kFa] = (c % 20 == 0 ? 1.0 : -1.0) * limit;
+          if (!actuator) x[kFa] = 0.0;
+          if (!filter) x[kZrf] = x[kDzrf] = 0.0;
+          const double t0 = 7.0 * (0.5 + 0.5 * u(rng));
+          const double i_sv = 2.0 * stroke * u(rng);
+          plant.set_state(x, t0);
+          double x_v = plant.x_v_m();
+          const PlantVector expected = textbook_advance(p, road, x, x_v, t0, t0 + 1e-3, i_sv, 10);
+          plant.advance_to(i_sv, t0 + 1e-3);
+          const PlantVector got = plant.state();
+          const double scale[8] = {0.1, 1.0, 0.05, 2.0, limit, stroke, 0.05, 1.0};
+          for (int i = 0; i < 8; ++i) {
+            ASSERT_NEAR(got[i], expected[i], 1e-10 * scale[i])
+                << "state " << i << " case " << c << " actuator " << actuator << " backlash " << backlash
+                << " filter " << filter;
+          }
+          ASSERT_NEAR(plant.x_v_m(), x_v, 1e-10 * stroke);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 3200);
 }
 
 TEST(QuarterCarPlant, ForceLimitNeverExceededAndNoNanUnderRandomInputs) {

@@ -2,6 +2,7 @@
 // sizes, derivatives against central finite differences, bump area by quadrature.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -149,6 +150,106 @@ TEST(AnalyticRoads, SampleDoesNotAllocate) {
   const std::size_t before = test::allocation_count();
   for (const Road* r : roads) {
     for (double t = 0.0; t < 7.0; t += 0.001) sink += r->sample(t).z_r_m;
+  }
+  EXPECT_EQ(test::allocation_count(), before);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+/// Every instant of `grid`, sampled by the plant's chunked call and one by one.
+struct GridSamples {
+  std::vector<RoadPoint> chunked, direct;
+  std::vector<double> t_s;
+};
+
+GridSamples sample_grid(const Road& road, const SubstepGrid& grid, int chunk) {
+  GridSamples g;
+  std::vector<RoadPoint> mid(static_cast<std::size_t>(chunk)), end(static_cast<std::size_t>(chunk));
+  for (int k0 = 0; k0 < grid.n; k0 += chunk) {
+    const int count = std::min(chunk, grid.n - k0);
+    road.sample_substeps(grid, k0, count, mid.data(), end.data());
+    for (int j = 0; j < count; ++j) {
+      const int k = k0 + j;
+      g.chunked.push_back(mid[static_cast<std::size_t>(j)]);
+      g.chunked.push_back(end[static_cast<std::size_t>(j)]);
+      g.direct.push_back(road.sample(grid.mid_s(k)));
+      g.direct.push_back(road.sample(grid.end_s(k)));
+      g.t_s.push_back(grid.mid_s(k));
+      g.t_s.push_back(grid.end_s(k));
+    }
+  }
+  return g;
+}
+
+TEST(SubstepGrid, TimesComeFromTheIndexAndTheLastIsTheEnd) {
+  const SubstepGrid grid{0.3, 0.301, 10};
+  EXPECT_NEAR(grid.h_s(), 1e-4, 1e-18);
+  EXPECT_EQ(grid.start_s(0), 0.3);
+  EXPECT_EQ(grid.end_s(9), 0.301);  // exactly, not 0.3 + 10 h
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(grid.start_s(k), 0.3 + grid.h_s() * k);
+    EXPECT_EQ(grid.mid_s(k), grid.start_s(k) + 0.5 * grid.h_s());
+    EXPECT_LT(grid.start_s(k), grid.mid_s(k));
+    EXPECT_LT(grid.mid_s(k), grid.end_s(k));
+  }
+}
+
+TEST(AnalyticRoads, SubstepSamplesAreTheSamplesAtTheGridInstants) {
+  // The default implementation calls sample() at the same doubles: equal bit for bit.
+  const StepRoad step(StepParams{});
+  const BumpRoad bump(BumpParams{});
+  const SineRoad sine(SineParams{});
+  for (const Road* road : std::vector<const Road*>{&step, &bump, &sine}) {
+    for (int k = 0; k < 2000; ++k) {
+      const SubstepGrid grid{k * 1e-3, (k + 1) * 1e-3, 10};
+      const GridSamples g = sample_grid(*road, grid, 16);
+      for (std::size_t i = 0; i < g.direct.size(); ++i) {
+        ASSERT_EQ(g.chunked[i].z_r_m, g.direct[i].z_r_m) << road->describe() << " t " << g.t_s[i];
+        ASSERT_EQ(g.chunked[i].dz_r_mps, g.direct[i].dz_r_mps) << road->describe() << " t " << g.t_s[i];
+      }
+    }
+  }
+}
+
+TEST(Paper1Road, SubstepSamplesAgreeWithSampleToRoundingAndExactlyAtEachEnd) {
+  // Paper1Road rotates sin/cos from instant to instant instead of a sincos
+  // each: within a few ulp of the 5 cm amplitude (1e-16 m scale) at every
+  // grid instant of the 7 s run, for the rig's 10 sub-steps per 1 ms and for
+  // an advance longer than a chunk (40 sub-steps in chunks of 16); the jumps
+  // fall on the same instants (zero where sample() is zero), and the last
+  // instant of every advance is sample() itself.
+  const Paper1Road road;
+  double worst_m = 0.0;
+  for (const auto& [dt_s, n] : std::vector<std::pair<double, int>>{{1e-3, 10}, {4e-3, 40}, {1e-2, 7}}) {
+    const int advances = static_cast<int>(std::lround(7.0 / dt_s));
+    for (int k = 0; k < advances; ++k) {
+      const SubstepGrid grid{k * dt_s, (k + 1) * dt_s, n};
+      const GridSamples g = sample_grid(road, grid, 16);
+      for (std::size_t i = 0; i < g.direct.size(); ++i) {
+        const RoadPoint& a = g.chunked[i];
+        const RoadPoint& b = g.direct[i];
+        ASSERT_EQ(a.z_r_m == 0.0, b.z_r_m == 0.0) << "t " << g.t_s[i];
+        worst_m = std::max({worst_m, std::abs(a.z_r_m - b.z_r_m), std::abs(a.dz_r_mps - b.dz_r_mps)});
+      }
+      ASSERT_EQ(g.chunked.back().z_r_m, road.sample(grid.t_end_s).z_r_m);
+      ASSERT_EQ(g.chunked.back().dz_r_mps, road.sample(grid.t_end_s).dz_r_mps);
+    }
+  }
+  EXPECT_LE(worst_m, 2e-16);
+  EXPECT_GT(worst_m, 0.0);  // it is the rotation, not sample() in disguise
+}
+
+TEST(AnalyticRoads, SubstepSamplingDoesNotAllocate) {
+  const Paper1Road a;
+  const SineRoad d(SineParams{});
+  RoadPoint mid[16], end[16];
+  const std::vector<const Road*> roads = {&a, &d};
+  double sink = 0.0;
+  const std::size_t before = test::allocation_count();
+  for (const Road* r : roads) {
+    for (int k = 0; k < 7000; ++k) {
+      r->sample_substeps(SubstepGrid{k * 1e-3, (k + 1) * 1e-3, 10}, 0, 10, mid, end);
+      sink += mid[3].z_r_m + end[9].dz_r_mps;
+    }
   }
   EXPECT_EQ(test::allocation_count(), before);
   EXPECT_TRUE(std::isfinite(sink));

@@ -12,7 +12,9 @@ double wheel_accel_model(const model::VehicleParams& v, double z_s_m, double dz_
 }
 
 double valve_pressure_drop_pa(const model::ActuatorParams& a, double sigma, double f_a_n) {
-  return std::max(0.0, a.P_s_pa - sigma * f_a_n / a.A_p_m2);
+  // (P_s A_p − σ f_a)/A_p, as the plant forms it: near the relief limit the
+  // difference of two forces is exact, where P_s − σ f_a/A_p would cancel.
+  return std::max(0.0, (a.force_limit_n() - sigma * f_a_n) / a.A_p_m2);
 }
 
 double actuator_force_rate(const model::ActuatorParams& a, double f_a_n, double x_v_m, double susp_vel_mps) {

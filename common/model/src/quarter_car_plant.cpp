@@ -30,14 +30,12 @@ PlantCoefficients::PlantCoefficients(const PlantParams& p)
       inv_m_s(1.0 / p.vehicle.m_s_kg),
       inv_m_u(1.0 / p.vehicle.m_u_kg),
       inv_tau(1.0 / p.actuator.tau_s),
-      inv_A_p(1.0 / p.actuator.A_p_m2),
       beta(p.actuator.beta_per_s),
-      P_s(p.actuator.P_s_pa),
       alpha_A_p2(p.actuator.alpha_npm5 * p.actuator.A_p_m2 * p.actuator.A_p_m2),
-      gamma_A_p(p.actuator.gamma * p.actuator.A_p_m2),
+      gamma_sqrt_A_p(p.actuator.gamma * std::sqrt(p.actuator.A_p_m2)),
       force_limit(p.actuator.force_limit_n()),
       stroke(p.actuator.spool_stroke_m),
-      play_half_width(p.actuator.backlash_half_width_m),
+      play_half_width(p.actuator.backlash_enabled ? p.actuator.backlash_half_width_m : 0.0),
       filter_w(2.0 * std::numbers::pi * p.road_filter.cutoff_hz),
       filter_w2(filter_w * filter_w),
       two_filter_w(2.0 * filter_w) {}
@@ -94,30 +92,23 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
 
 template <class Layout>
 void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
-  const double dt_s = t_end_s - t_s_;
-  const double h = dt_s / n;
-  const double half_h = 0.5 * h;
-  const double sixth_h = h / 6.0;
-  const double t_begin = t_s_;
+  const road::SubstepGrid grid{t_s_, t_end_s, n};
+  const double h = grid.h_s();
   // Locals, so the compiler need not assume the state's stores alias the coefficients.
   const PlantCoefficients& c = coeff_;
   detail::PlantScalars x = detail::PlantScalars::from(x_);
   double x_v = x_v_;
   road::RoadPoint r0 = road_now_;
+  // The road for a chunk of sub-steps in one call (times from the grid, never
+  // accumulated, so lockstep and sim agree bit for bit).
+  road::RoadPoint* const mid = road_mid_.data();
+  road::RoadPoint* const end = road_end_.data();
   for (int k = 0; k < n; ++k) {
-    // Time from the step's start, not accumulated, so lockstep and sim agree bit for bit.
-    const double t0 = t_begin + h * k;
-    const double t1 = (k + 1 == n) ? t_end_s : t_begin + h * (k + 1);
-    const road::RoadPoint rm = road_->sample(t0 + half_h);
-    const road::RoadPoint r1 = road_->sample(t1);
-    // Classic RK4; the play memory x_v is frozen within the sub-step.
-    const detail::PlantScalars k1 = detail::plant_rates<Layout>(c, x, i_sv, r0, x_v);
-    const detail::PlantScalars k2 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, half_h, k1), i_sv, rm, x_v);
-    const detail::PlantScalars k3 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, half_h, k2), i_sv, rm, x_v);
-    const detail::PlantScalars k4 = detail::plant_rates<Layout>(c, detail::stage_point<Layout>(x, h, k3), i_sv, r1, x_v);
-    detail::rk4_update<Layout>(x, sixth_h, k1, k2, k3, k4);
+    const int j = k % kRoadChunk;
+    if (j == 0) road_->sample_substeps(grid, k, std::min(kRoadChunk, n - k), mid, end);
+    detail::rk4_substep<Layout>(c, x, x_v, i_sv, r0, mid[j], end[j], h);
     detail::project_onto_limits<Layout>(c, x, x_v);
-    r0 = r1;
+    r0 = end[j];
   }
   x_ = x.to_vector();
   x_v_ = x_v;

@@ -1,23 +1,67 @@
 // Analytic roads: eq. (38) road 1, step, cosine bump, switched-on sine.
 #include "hil/road/profiles.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace hil::road {
 
+namespace {
+
+/// Eq. (38)'s factor at t: −A on the first piece, +A on the second, 0 off both
+/// (both ends of each piece closed).
+double paper1_amplitude_m(double t_s) {
+  if (t_s >= Paper1Road::kPiece1StartS && t_s <= Paper1Road::kPiece1EndS) return -Paper1Road::kAmplitudeM;
+  if (t_s >= Paper1Road::kPiece2StartS && t_s <= Paper1Road::kPiece2EndS) return Paper1Road::kAmplitudeM;
+  return 0.0;
+}
+
+}  // namespace
+
 RoadPoint Paper1Road::sample(double t_s) const {
-  double amplitude_m = 0.0;
-  if (t_s >= kPiece1StartS && t_s <= kPiece1EndS) {
-    amplitude_m = -kAmplitudeM;
-  } else if (t_s >= kPiece2StartS && t_s <= kPiece2EndS) {
-    amplitude_m = kAmplitudeM;
-  } else {
-    return {0.0, 0.0};
-  }
-  // One call site, so sin and cos of the same t fold into one sincos (the
-  // plant samples the road twice per RK4 sub-step; this is most of its cost).
+  const double amplitude_m = paper1_amplitude_m(t_s);
+  if (amplitude_m == 0.0) return {0.0, 0.0};
+  // One call site, so sin and cos of the same t fold into one sincos.
   return {amplitude_m * std::sin(t_s), amplitude_m * std::cos(t_s)};
+}
+
+void Paper1Road::sample_substeps(const SubstepGrid& grid, int k_first, int count, RoadPoint* mid,
+                                 RoadPoint* end) const {
+  const double t_first_s = grid.start_s(k_first);
+  const double t_last_s = grid.end_s(k_first + count - 1);
+  const bool off_pieces = t_last_s < kPiece1StartS || (t_first_s > kPiece1EndS && t_last_s < kPiece2StartS) ||
+                          t_first_s > kPiece2EndS;
+  if (off_pieces) {  // most of the run: zeros, as sample() gives them
+    std::fill(mid, mid + count, RoadPoint{});
+    std::fill(end, end + count, RoadPoint{});
+    return;
+  }
+  // The plant samples the road twice per RK4 sub-step; a sincos each was a
+  // third of the simulator's time. sin and cos of t + h/2 from those of t:
+  // one rotation, two multiplies and an add each.
+  const double half_h_s = 0.5 * grid.h_s();
+  const double cos_d = std::cos(half_h_s);
+  const double sin_d = std::sin(half_h_s);
+  double sin_t = std::sin(t_first_s);
+  double cos_t = std::cos(t_first_s);
+  const auto advance_half_step = [&] {
+    const double s = sin_t * cos_d + cos_t * sin_d;
+    cos_t = cos_t * cos_d - sin_t * sin_d;
+    sin_t = s;
+  };
+  const auto at = [&](double t_s) -> RoadPoint {
+    const double amplitude_m = paper1_amplitude_m(t_s);
+    if (amplitude_m == 0.0) return {0.0, 0.0};
+    return {amplitude_m * sin_t, amplitude_m * cos_t};
+  };
+  for (int j = 0; j < count; ++j) {
+    const int k = k_first + j;
+    advance_half_step();
+    mid[j] = at(grid.mid_s(k));
+    advance_half_step();
+    end[j] = k + 1 == grid.n ? sample(grid.t_end_s) : at(grid.end_s(k));
+  }
 }
 
 std::string Paper1Road::describe() const {

@@ -13,6 +13,13 @@
 
 namespace hil::road {
 
+void Road::sample_substeps(const SubstepGrid& grid, int k_first, int count, RoadPoint* mid, RoadPoint* end) const {
+  for (int j = 0; j < count; ++j) {
+    mid[j] = sample(grid.mid_s(k_first + j));
+    end[j] = sample(grid.end_s(k_first + j));
+  }
+}
+
 namespace {
 
 constexpr std::array<std::string_view, 6> kTypeNames = {"paper1", "step", "bump",

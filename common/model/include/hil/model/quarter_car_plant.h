@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -64,14 +65,13 @@ struct PlantCoefficients {
   double b_s, k_s, b_t, k_t;
   double inv_m_s, inv_m_u;
   // Valve (3) and actuator (4).
-  double inv_tau, inv_A_p;
-  double beta;         ///< β [1/s]
-  double P_s;          ///< supply pressure [Pa]
-  double alpha_A_p2;   ///< α A_p², the oil column's stiffness [N/m]
-  double gamma_A_p;    ///< γ A_p
-  double force_limit;  ///< P_s A_p [N]
+  double inv_tau;
+  double beta;            ///< β [1/s]
+  double alpha_A_p2;      ///< α A_p², the oil column's stiffness [N/m]
+  double gamma_sqrt_A_p;  ///< γ √A_p: eq. (4)'s flow gain with 1/√A_p taken out of the root
+  double force_limit;     ///< P_s A_p [N]
   double stroke;       ///< spool stroke [m]
-  double play_half_width;  ///< backlash half-width h [m]
+  double play_half_width;  ///< backlash half-width h [m]; 0 with the play switched off (B = identity)
   // Road filter.
   double filter_w, filter_w2;
   double two_filter_w;  ///< 2ω (the critically damped filter's damping term)
@@ -167,19 +167,76 @@ template <class Layout>
 
 /// A rate that would push a state beyond a one-sided limit is cut to zero.
 constexpr double stop_at_limits(double value, double rate, double limit) {
+  if (value < limit && value > -limit) [[likely]] return rate;  // inside: one test for the common case
   if (value >= limit && rate > 0.0) return 0.0;
   if (value <= -limit && rate < 0.0) return 0.0;
   return rate;
 }
 
-/// The right-hand side with the valve command already clipped to the stroke
+/// sgn(x_v)·v, exact (a sign change), without a branch. At x_v = 0 it is ±v
+/// where sgn would give 0: it only ever multiplies f_a inside the margin, whose
+/// root is then multiplied by the flow gain γ √A_p x_v = 0, so ḟ_a is the same.
+[[gnu::always_inline]] inline double signed_by(double x_v, double v) { return std::copysign(1.0, x_v) * v; }
+
+/// Spool position at the orifice (Fig. 3) for the sub-step's play memory
+/// (play_half_width 0 without the play: the clamp returns x_sp itself).
+[[gnu::always_inline]] inline double valve_opening(const PlantCoefficients& c, double x_v_anchor, double x_sp_m) {
+  return play_output(x_v_anchor, x_sp_m, c.play_half_width);
+}
+
+/// Eq. (4)'s rate at one point, kept as its parts:
+///   ḟ_a = other + gain·root,  other = −α A_p² (ż_s − ż_u) − β f_a,  gain = γ √A_p x_v,
+///   root = sqrt(max(0, margin)),  margin = A_p P_s − sgn(x_v) f_a   [N],
+/// which is γ A_p x_v sqrt(P_s − sgn(x_v) f_a / A_p) with 1/√A_p moved out of
+/// the root (one multiply less on the serial chain). The integrator carries
+/// the parts from stage to stage (margin_at_stage, f_a_after_substep).
+struct ActuatorRate {
+  double other;  ///< −α A_p² (ż_s − ż_u) − β f_a [N/s]
+  double gain;   ///< γ √A_p x_v
+  double root;   ///< sqrt(max(0, margin)) [√N]
+  double rate;   ///< ḟ_a [N/s], after stop_at_limits
+};
+
+[[gnu::always_inline]] inline ActuatorRate actuator_rate(const PlantCoefficients& c, const PlantScalars& x, double x_v,
+                                                         double margin_n) {
+  ActuatorRate a;
+  a.other = -c.alpha_A_p2 * (x.dz_s - x.dz_u) - c.beta * x.f_a;
+  a.gain = c.gamma_sqrt_A_p * x_v;
+  a.root = std::sqrt(std::max(0.0, margin_n));
+  a.rate = stop_at_limits(x.f_a, a.other + a.gain * a.root, c.force_limit);
+  return a;
+}
+
+/// The margin A_p P_s − sgn(x_v) f at the next RK4 stage point f = f_a0 + a·ḟ_a,
+/// where ḟ_a = r was evaluated at force f_a_at, for that stage's opening x_v.
+/// Equal to c.force_limit − signed_by(x_v, f_a0 + a·r.rate) up to rounding,
+/// but expanded so the stage-to-stage chain is root → × → − → max → sqrt:
+/// the sum other + gain·root and the stage point's f_a are off it. Where
+/// stop_at_limits may have cut the rate (f_a_at at a limit) the rate is used as it is.
+[[gnu::always_inline]] inline double margin_at_stage(const PlantCoefficients& c, double f_a0, double x_v, double a,
+                                                     double f_a_at, const ActuatorRate& r) {
+  const double base = c.force_limit - signed_by(x_v, f_a0);
+  if (std::abs(f_a_at) >= c.force_limit) [[unlikely]] return base - signed_by(x_v, a * r.rate);
+  return (base - signed_by(x_v, a * r.other)) - signed_by(x_v, a * r.gain) * r.root;
+}
+
+/// f_a after an RK4 sub-step, f_a0 + (h/6)(k1 + 2 k2 + 2 k3 + k4), with k4's
+/// parts expanded as in margin_at_stage (k4 evaluated at force f_a_at4).
+[[gnu::always_inline]] inline double f_a_after_substep(const PlantCoefficients& c, double f_a0, double sixth_h,
+                                                       double k1, double k2, double k3, double f_a_at4,
+                                                       const ActuatorRate& r4) {
+  const double k123 = k1 + 2.0 * k2 + 2.0 * k3;
+  if (std::abs(f_a_at4) >= c.force_limit) [[unlikely]] return f_a0 + sixth_h * (k123 + r4.rate);
+  return (f_a0 + sixth_h * (k123 + r4.other)) + (sixth_h * r4.gain) * r4.root;
+}
+
+/// Every rate but ḟ_a (left 0): road filter, eq. (1)-(2) with the force x.f_a,
+/// and the valve (3), with the valve command already clipped to the stroke
 /// (i_sv_clipped_m = clamp(i_sv, ±stroke), constant over a sub-step, so the
-/// integrator clips once per advance). Inline: the integrator calls it four
-/// times per RK4 sub-step.
+/// integrator clips once per advance).
 template <class Layout>
-[[gnu::always_inline]] inline PlantScalars plant_rates(const PlantCoefficients& c, const PlantScalars& x,
-                                                       double i_sv_clipped_m, const road::RoadPoint& road_raw,
-                                                       double x_v_anchor) {
+[[gnu::always_inline]] inline PlantScalars rates_but_actuator(const PlantCoefficients& c, const PlantScalars& x,
+                                                              double i_sv_clipped_m, const road::RoadPoint& road_raw) {
   PlantScalars dx{};
 
   // Road filter (critically damped second order), driven by the raw road.
@@ -206,18 +263,68 @@ template <class Layout>
 
   // Servo valve (3), end stops.
   dx.x_sp = stop_at_limits(x.x_sp, (i_sv_clipped_m - x.x_sp) * c.inv_tau, c.stroke);
+  return dx;
+}
 
+/// The right-hand side (1)-(4) at one point. The integrator does not call it
+/// for the actuator (rk4_substep carries eq. 4's parts across the stages);
+/// truth() and plant_derivative() do.
+template <class Layout>
+[[gnu::always_inline]] inline PlantScalars plant_rates(const PlantCoefficients& c, const PlantScalars& x,
+                                                       double i_sv_clipped_m, const road::RoadPoint& road_raw,
+                                                       double x_v_anchor) {
+  PlantScalars dx = rates_but_actuator<Layout>(c, x, i_sv_clipped_m, road_raw);
   // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
   if constexpr (Layout::actuator) {
-    const double x_v = c.backlash_enabled ? play_output(x_v_anchor, x.x_sp, c.play_half_width) : x.x_sp;
-    // sgn(x_v) f_a as a selection, not a product: the same value, one multiply
-    // less on the chain from f_a through the square root back to ḟ_a.
-    const double f_a_signed = x_v > 0.0 ? f_a : (x_v < 0.0 ? -f_a : 0.0);
-    const double pressure_margin_pa = std::max(0.0, c.P_s - f_a_signed * c.inv_A_p);
-    const double df_a = -c.alpha_A_p2 * susp_vel - c.beta * f_a + c.gamma_A_p * x_v * std::sqrt(pressure_margin_pa);
-    dx.f_a = stop_at_limits(f_a, df_a, c.force_limit);
+    const double x_v = valve_opening(c, x_v_anchor, x.x_sp);
+    dx.f_a = actuator_rate(c, x, x_v, c.force_limit - signed_by(x_v, x.f_a)).rate;
   }
   return dx;
+}
+
+/// One classic RK4 sub-step of length h from x, the play memory x_v_anchor
+/// frozen within it; road at the start, middle and end. With the actuator,
+/// eq. (4) is evaluated from the previous stage's parts (margin_at_stage,
+/// f_a_after_substep): the same stages up to rounding, with the serial
+/// f_a → sqrt → ḟ_a chain that bounds the simulator's speed shortened from
+/// (×, +, select, ×, −, max, sqrt, ×, +) to (×, −, max, sqrt) per stage.
+template <class Layout>
+[[gnu::always_inline]] inline void rk4_substep(const PlantCoefficients& c, PlantScalars& x, double x_v_anchor,
+                                               double i_sv_clipped_m, const road::RoadPoint& r0,
+                                               const road::RoadPoint& rm, const road::RoadPoint& r1, double h) {
+  const double half_h = 0.5 * h;
+  const double sixth_h = h / 6.0;
+  if constexpr (!Layout::actuator) {
+    const PlantScalars k1 = plant_rates<Layout>(c, x, i_sv_clipped_m, r0, x_v_anchor);
+    const PlantScalars k2 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k1), i_sv_clipped_m, rm, x_v_anchor);
+    const PlantScalars k3 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k2), i_sv_clipped_m, rm, x_v_anchor);
+    const PlantScalars k4 = plant_rates<Layout>(c, stage_point<Layout>(x, h, k3), i_sv_clipped_m, r1, x_v_anchor);
+    rk4_update<Layout>(x, sixth_h, k1, k2, k3, k4);
+  } else {
+    const auto stage = [&](const PlantScalars& p, const road::RoadPoint& r, double x_v, double margin_n,
+                           ActuatorRate& a) __attribute__((always_inline)) {
+      // Inlined by force: as a call, every state would go through memory four times a sub-step.
+      PlantScalars k = rates_but_actuator<Layout>(c, p, i_sv_clipped_m, r);
+      a = actuator_rate(c, p, x_v, margin_n);
+      k.f_a = a.rate;
+      return k;
+    };
+    ActuatorRate a1, a2, a3, a4;
+    const double v1 = valve_opening(c, x_v_anchor, x.x_sp);
+    const PlantScalars k1 = stage(x, r0, v1, c.force_limit - signed_by(v1, x.f_a), a1);
+    const PlantScalars p2 = stage_point<Layout>(x, half_h, k1);
+    const double v2 = valve_opening(c, x_v_anchor, p2.x_sp);
+    const PlantScalars k2 = stage(p2, rm, v2, margin_at_stage(c, x.f_a, v2, half_h, x.f_a, a1), a2);
+    const PlantScalars p3 = stage_point<Layout>(x, half_h, k2);
+    const double v3 = valve_opening(c, x_v_anchor, p3.x_sp);
+    const PlantScalars k3 = stage(p3, rm, v3, margin_at_stage(c, x.f_a, v3, half_h, p2.f_a, a2), a3);
+    const PlantScalars p4 = stage_point<Layout>(x, h, k3);
+    const double v4 = valve_opening(c, x_v_anchor, p4.x_sp);
+    const PlantScalars k4 = stage(p4, r1, v4, margin_at_stage(c, x.f_a, v4, h, p3.f_a, a3), a4);
+    const double f_a = f_a_after_substep(c, x.f_a, sixth_h, k1.f_a, k2.f_a, k3.f_a, p4.f_a, a4);
+    rk4_update<PlantLayout<false, Layout::filter, Layout::mechanics>>(x, sixth_h, k1, k2, k3, k4);
+    x.f_a = f_a;
+  }
 }
 
 /// After each sub-step: x_sp onto the end stops, f_a onto ±P_s A_p (or 0 when
@@ -226,7 +333,7 @@ template <class Layout>
 [[gnu::always_inline]] inline void project_onto_limits(const PlantCoefficients& c, PlantScalars& x, double& x_v) {
   x.x_sp = std::clamp(x.x_sp, -c.stroke, c.stroke);
   x.f_a = Layout::actuator ? std::clamp(x.f_a, -c.force_limit, c.force_limit) : 0.0;
-  x_v = c.backlash_enabled ? play_output(x_v, x.x_sp, c.play_half_width) : x.x_sp;
+  x_v = valve_opening(c, x_v, x.x_sp);
 }
 
 }  // namespace detail
@@ -296,6 +403,10 @@ class QuarterCarPlant {
   double x_v_ = 0.0;          ///< play operator memory (output at the last sub-step boundary)
   double t_s_ = 0.0;
   road::RoadPoint road_now_;  ///< road_->sample(t_s_), kept from the last sub-step
+  /// The road at the sub-steps' middles and ends, a chunk at a time (Road::sample_substeps).
+  static constexpr int kRoadChunk = 16;
+  std::array<road::RoadPoint, kRoadChunk> road_mid_{};
+  std::array<road::RoadPoint, kRoadChunk> road_end_{};
   double i_sv_applied_m_ = 0.0;
 };
 

@@ -48,6 +48,22 @@ struct RoadPoint {
   double dz_r_mps = 0.0;  ///< ż_r [m/s] (piecewise derivative, no impulses)
 };
 
+/// The instants at which the plant's RK4 integrator samples the road while it
+/// advances from t_begin_s to t_end_s in n equal sub-steps of h = (t_end − t_begin)/n:
+/// sub-step k starts at start_s(k), needs the road at mid_s(k) and end_s(k).
+/// Times come from the step index, never accumulated (every process computes
+/// the same doubles); the last end is t_end_s exactly.
+struct SubstepGrid {
+  double t_begin_s = 0.0;
+  double t_end_s = 0.0;
+  int n = 1;
+
+  double h_s() const { return (t_end_s - t_begin_s) / n; }
+  double start_s(int k) const { return t_begin_s + h_s() * k; }
+  double mid_s(int k) const { return start_s(k) + 0.5 * h_s(); }
+  double end_s(int k) const { return k + 1 == n ? t_end_s : t_begin_s + h_s() * (k + 1); }
+};
+
 /// A road profile as a pure function of time. Implementations are immutable
 /// after construction; `sample` is thread-safe and real-time safe.
 class Road {
@@ -55,6 +71,14 @@ class Road {
   virtual ~Road() = default;
   /// z_r and ż_r at scenario time t_s [s]; any finite t_s (also negative).
   virtual RoadPoint sample(double t_s) const = 0;
+  /// The road at the sample instants of sub-steps k_first … k_first + count − 1
+  /// of `grid`: mid[j] at grid.mid_s(k_first + j), end[j] at grid.end_s(k_first + j).
+  /// The default calls sample() at each instant. A road whose sample() is
+  /// expensive may override it with an evaluation that agrees with sample()
+  /// to a few ulp and exactly at grid.t_end_s (Paper1Road: one sin/cos pair
+  /// per call instead of two per sub-step). Same guarantees as sample().
+  virtual void sample_substeps(const SubstepGrid& grid, int k_first, int count, RoadPoint* mid,
+                               RoadPoint* end) const;
   /// One line for logs and run headers, e.g. "step 0.1 m at t = 1 s".
   virtual std::string describe() const = 0;
 };
