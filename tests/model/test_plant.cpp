@@ -252,8 +252,7 @@ PlantVector textbook_advance(const PlantParams& p, const road::Road& road, Plant
 
 TEST(QuarterCarPlant, IntegratorIsClassicRk4OverTheRightHandSide) {
   // Random states (force anywhere in ±P_s A_p, a tenth of them on a limit),
-  // commands beyond the stroke, every switch combination; one 1 ms advance of
-  // 10 sub-steps from each. Agreement to rounding: the arrangements differ
+  // commands beyond the stroke, every switch combination; one advance from each. Agreement to rounding: the arrangements differ
   // only in the order of floating-point operations.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -278,10 +277,14 @@ TEST(QuarterCarPlant, IntegratorIsClassicRk4OverTheRightHandSide) {
           if (!filter) x[kZrf] = x[kDzrf] = 0.0;
           const double t0 = 7.0 * (0.5 + 0.5 * u(rng));
           const double i_sv = 2.0 * stroke * u(rng);
+          // Mostly the rig's 1 ms (10 sub-steps, one road chunk); also 3 and 40
+          // sub-steps (the road in chunks of 16, 16 and 8).
+          const double dt = c % 7 == 3 ? 4e-3 : (c % 7 == 5 ? 2.5e-4 : 1e-3);
+          const int n = plant.substeps_for(dt);
           plant.set_state(x, t0);
           double x_v = plant.x_v_m();
-          const PlantVector expected = textbook_advance(p, road, x, x_v, t0, t0 + 1e-3, i_sv, 10);
-          plant.advance_to(i_sv, t0 + 1e-3);
+          const PlantVector expected = textbook_advance(p, road, x, x_v, t0, t0 + dt, i_sv, n);
+          plant.advance_to(i_sv, t0 + dt);
           const PlantVector got = plant.state();
           const double scale[8] = {0.1, 1.0, 0.05, 2.0, limit, stroke, 0.05, 1.0};
           for (int i = 0; i < 8; ++i) {
