@@ -49,12 +49,7 @@ using namespace std::chrono_literals;
 
 
 /// A fresh directory for one test.
-inline fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hil_test_launch_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+inline fs::path temp_dir(const std::string& name) { return hil::test::fresh_temp_dir("launch", name); }
 
 
 /// PIDs the launcher reported starting ("started <name> (pid N)").

@@ -50,12 +50,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 
-inline fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hil_test_rec_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+/// A fresh directory for one test.
+inline fs::path temp_dir(const std::string& name) { return hil::test::fresh_temp_dir("rec", name); }
 
 
 /// A rig file on loopback UDP (no shared memory: a killed process leaves

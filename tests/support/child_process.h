@@ -34,6 +34,15 @@ inline void write_file(const std::filesystem::path& p, const std::string& text) 
   f << text;
 }
 
+/// A fresh, empty directory for one test: <tmp>/hil_test_<suite>_<name>_<pid>.
+inline std::filesystem::path fresh_temp_dir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("hil_test_" + suite + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
 class Process {
  public:
   Process(const std::vector<std::string>& args, const std::filesystem::path& log) : log_(log) {
