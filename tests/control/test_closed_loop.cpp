@@ -21,20 +21,7 @@ namespace {
 
 constexpr double kT = 1.0e-3;
 
-PlantState state_from_truth(const PlantTruth& t, std::uint64_t seq) {
-  PlantState s;
-  s.stamp.frame_seq = seq;
-  s.t_s = t.t_s;
-  s.z_s_m = t.z_s_m;
-  s.dz_s_mps = t.dz_s_mps;
-  s.ddz_s_mps2 = t.ddz_s_mps2;
-  s.z_u_m = t.z_u_m;
-  s.dz_u_mps = t.dz_u_mps;
-  s.ddz_u_mps2 = t.ddz_u_mps2;
-  s.f_a_n = t.f_a_n;
-  s.x_sp_m = t.x_sp_m;
-  return s;
-}
+using test::state_from_truth;
 
 struct RunResult {
   double rms_accel = 0.0, peak_z_s = 0.0, final_z_s = 0.0, final_f_d = 0.0;
