@@ -22,7 +22,6 @@ PlantCoefficients::PlantCoefficients(const PlantParams& p)
       actuator_active(p.actuator_active),
       hold_mechanics(p.hold_mechanics),
       filter_enabled(p.road_filter.enabled),
-      backlash_enabled(p.actuator.backlash_enabled),
       b_s(p.vehicle.b_s_nspm),
       k_s(p.vehicle.k_s_npm),
       b_t(p.vehicle.b_t_nspm),
@@ -93,7 +92,7 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
 template <class Layout>
 void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
   const road::SubstepGrid grid{t_s_, t_end_s, n};
-  const double h = grid.h_s();
+  const detail::SubstepLength len(grid.h_s());
   // Locals, so the compiler need not assume the state's stores alias the coefficients.
   const PlantCoefficients& c = coeff_;
   detail::PlantScalars x = detail::PlantScalars::from(x_);
@@ -106,7 +105,7 @@ void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
   for (int k = 0; k < n; ++k) {
     const int j = k % kRoadChunk;
     if (j == 0) road_->sample_substeps(grid, k, std::min(kRoadChunk, n - k), mid, end);
-    detail::rk4_substep<Layout>(c, x, x_v, i_sv, r0, mid[j], end[j], h);
+    detail::rk4_substep<Layout>(c, x, x_v, i_sv, r0, mid[j], end[j], len);
     detail::project_onto_limits<Layout>(c, x, x_v);
     r0 = end[j];
   }

@@ -60,7 +60,7 @@ struct PlantCoefficients {
   explicit PlantCoefficients(const PlantParams& params);
   PlantParams params;
   // Mode switches (PlantParams).
-  bool actuator_active, hold_mechanics, filter_enabled, backlash_enabled;
+  bool actuator_active, hold_mechanics, filter_enabled;  // the play: play_half_width 0 when off
   // Vehicle (1)-(2).
   double b_s, k_s, b_t, k_t;
   double inv_m_s, inv_m_u;
@@ -282,6 +282,12 @@ template <class Layout>
   return dx;
 }
 
+/// A sub-step's length and the fractions RK4 uses, computed once per advance.
+struct SubstepLength {
+  explicit SubstepLength(double h_s) : h(h_s), half_h(0.5 * h_s), sixth_h(h_s / 6.0) {}
+  double h, half_h, sixth_h;
+};
+
 /// One classic RK4 sub-step of length h from x, the play memory x_v_anchor
 /// frozen within it; road at the start, middle and end. With the actuator,
 /// eq. (4) is evaluated from the previous stage's parts (margin_at_stage,
@@ -291,9 +297,11 @@ template <class Layout>
 template <class Layout>
 [[gnu::always_inline]] inline void rk4_substep(const PlantCoefficients& c, PlantScalars& x, double x_v_anchor,
                                                double i_sv_clipped_m, const road::RoadPoint& r0,
-                                               const road::RoadPoint& rm, const road::RoadPoint& r1, double h) {
-  const double half_h = 0.5 * h;
-  const double sixth_h = h / 6.0;
+                                               const road::RoadPoint& rm, const road::RoadPoint& r1,
+                                               const SubstepLength& len) {
+  const double h = len.h;
+  const double half_h = len.half_h;
+  const double sixth_h = len.sixth_h;
   if constexpr (!Layout::actuator) {
     const PlantScalars k1 = plant_rates<Layout>(c, x, i_sv_clipped_m, r0, x_v_anchor);
     const PlantScalars k2 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k1), i_sv_clipped_m, rm, x_v_anchor);
