@@ -78,8 +78,10 @@ inline std::set<std::string> shm_in_use() { return hil::transport::ShmSweep::in_
 /// run in parallel: a port of another domain is theirs and not counted, a
 /// family counts as alive while any member is mapped or open (a live port's
 /// semaphore file is mapped only while the port is opened or closed), and a
-/// file must stay an orphan for a second (a clean shutdown elsewhere unmaps
-/// before it unlinks).
+/// file must stay an orphan through three checks a second apart (a clean
+/// shutdown elsewhere unmaps before it unlinks; under ctest -j2 on two cores
+/// one second was seen not to be enough for a parallel test's segment).
+/// Each call waits; assert on one call's list (EXPECT_EQ(join(orphans()), "")).
 class ShmWatch {
  public:
   /// @param domains  the DDS domains of this test (their port files count)
@@ -88,15 +90,17 @@ class ShmWatch {
   }
   std::vector<std::string> orphans() const {
     auto candidates = unused_new();
-    if (candidates.empty()) return {};
-    std::this_thread::sleep_for(1s);
-    const auto again = unused_new();
-    const std::set<std::string> still(again.begin(), again.end());
-    std::vector<std::string> out;
-    for (auto& n : candidates) {
-      if (still.count(n) != 0) out.push_back(n);
+    for (int check = 0; check < 3 && !candidates.empty(); ++check) {
+      std::this_thread::sleep_for(1s);
+      const auto again = unused_new();
+      const std::set<std::string> still(again.begin(), again.end());
+      std::vector<std::string> kept;
+      for (auto& n : candidates) {
+        if (still.count(n) != 0) kept.push_back(n);
+      }
+      candidates = std::move(kept);
     }
-    return out;
+    return candidates;
   }
 
  private:

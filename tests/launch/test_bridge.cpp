@@ -51,7 +51,7 @@ void expect_same_run(const std::vector<std::string>& scenario_sets, int bridge_d
   const auto p = nlohmann::json::parse(pj);
   EXPECT_EQ(b["metrics"], p["metrics"]);
   EXPECT_EQ(b["safe_state_entries"], 0);
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 

@@ -58,7 +58,7 @@ TEST(Launch, LockstepRunEqualsHilSim) {
   EXPECT_EQ(rj["controller_mode"], sj["controller_mode"]);
   EXPECT_EQ(rj["result"], "ok");
   EXPECT_EQ(rj["processes"].size(), 5U);
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -77,7 +77,7 @@ TEST(Launch, SigintStopsEveryChild) {
   EXPECT_NE(out.find("result: interrupted"), std::string::npos) << out;
   for (const pid_t pid : pids) EXPECT_FALSE(alive(pid)) << "child " << pid << " survived";
   EXPECT_EQ(out.find("did not stop"), std::string::npos) << "every child stopped on SIGTERM: " << out;
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -97,7 +97,7 @@ TEST(Launch, KilledChildIsNamedAndSwept) {
   EXPECT_EQ(code, 1) << out;
   EXPECT_NE(out.find("process 'ingest' failed (signal 9"), std::string::npos) << out;
   for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
-  EXPECT_TRUE(shm.orphans().empty()) << "left by the killed child: " << join(shm.orphans()) << "\n" << out;
+  EXPECT_EQ(join(shm.orphans()), "") << "left by the killed child\n" << out;
   fs::remove_all(dir);
 }
 
@@ -132,7 +132,7 @@ TEST(Launch, OnFailureRestartsUpToMax) {
   EXPECT_NE(bad.output.find("restart 2/2"), std::string::npos) << bad.output;
   EXPECT_EQ(bad.output.find("restart 3/2"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("process 'ingest' failed (exit 2) after 2 restarts"), std::string::npos) << bad.output;
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -151,7 +151,7 @@ TEST(Launch, NeverRestartFailsNamingIt) {
   EXPECT_NE(r.output.find("sleeper stopped"), std::string::npos) << r.output;
   EXPECT_LT(took, 15.0) << "the other process was not stopped";
   for (const pid_t pid : started_pids(r.output)) EXPECT_FALSE(alive(pid)) << pid;
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -176,7 +176,7 @@ TEST(Deploy, SingleHostRig) {
                      dir / "launch.log");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(load_json(dir / "m.json")["steps"], 500);
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -192,7 +192,7 @@ TEST(Deploy, MultiHostUdpRigOnLoopback) {
   EXPECT_NE(r.output.find("discovery server 0 listening on 127.0.0.1:11830"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("discovery_server stopped"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("still running"), std::string::npos) << "the server is stopped at once, no grace: " << r.output;
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -268,7 +268,7 @@ TEST(Launch, RecordBlockRecordsTheRun) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("record.flush_msec"), std::string::npos) << bad.output;
   EXPECT_EQ(bad.output.find("started"), std::string::npos) << bad.output;
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
@@ -310,7 +310,7 @@ TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
     }
   }
   EXPECT_EQ(load_json(dir / "m.json")["monitor_summary"], summary.string());
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
 
   // A rig process of that name: a configuration error, nothing started.
   std::string text = read_file(kDefaultRig);
@@ -366,7 +366,7 @@ TEST(Bench, QuickRunReportsEveryFigure) {
   // The OS floor of the deadline target: the 1 kHz pipe ring's count, as reported in (a).
   EXPECT_EQ(j["targets"]["zero_deadline_misses"]["os_floor_pipe_ring_over_period"].get<double>(),
             j["raw_ring"]["BM_PipeRing/hops:4"]["over_period"].get<double>());
-  EXPECT_TRUE(shm.orphans().empty()) << join(shm.orphans());
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 
