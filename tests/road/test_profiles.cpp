@@ -182,12 +182,12 @@ GridSamples sample_grid(const Road& road, const SubstepGrid& grid, int chunk) {
 
 TEST(SubstepGrid, TimesComeFromTheIndexAndTheLastIsTheEnd) {
   const SubstepGrid grid{0.3, 0.301, 10};
-  EXPECT_NEAR(grid.h_s(), 1e-4, 1e-18);
+  EXPECT_NEAR(grid.h_s, 1e-4, 1e-18);
   EXPECT_EQ(grid.start_s(0), 0.3);
   EXPECT_EQ(grid.end_s(9), 0.301);  // exactly, not 0.3 + 10 h
   for (int k = 0; k < 10; ++k) {
-    EXPECT_EQ(grid.start_s(k), 0.3 + grid.h_s() * k);
-    EXPECT_EQ(grid.mid_s(k), grid.start_s(k) + 0.5 * grid.h_s());
+    EXPECT_EQ(grid.start_s(k), 0.3 + grid.h_s * k);
+    EXPECT_EQ(grid.mid_s(k), grid.start_s(k) + 0.5 * grid.h_s);
     EXPECT_LT(grid.start_s(k), grid.mid_s(k));
     EXPECT_LT(grid.mid_s(k), grid.end_s(k));
   }

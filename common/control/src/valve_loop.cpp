@@ -19,8 +19,6 @@ bool finite_inputs(const PlantState& s, const ForceDemand& d) {
          std::isfinite(d.ddf_d_nps2);
 }
 
-double play_half_width(const model::ActuatorParams& a) { return a.backlash_enabled ? a.backlash_half_width_m : 0.0; }
-
 /// z̈_u as the valve loop sees it.
 double wheel_accel(const ValveLoopParams& p, const PlantState& s) {
   return p.wheel_accel_source == WheelAccelSource::measured
@@ -119,7 +117,7 @@ ValveCommand ValveLoop::update(const PlantState& state, const ForceDemand& deman
     return held(last_, state);
   }
   const model::ActuatorParams& a = params_.actuator;
-  const double h = play_half_width(a);
+  const double h = a.play_half_width_m();
   const double l4 = gains.lambda4, l5 = gains.lambda5;
   const double eta2 = gains.eps_valve, phi2 = gains.phi_valve;
 
@@ -261,7 +259,7 @@ ValveCommand OrdinarySmcValve::update(const PlantState& state, const ForceDemand
     return held(last_, state);
   }
   const model::ActuatorParams& a = params_.actuator;
-  const double h = play_half_width(a);
+  const double h = a.play_half_width_m();
   const double l5 = gains.lambda5, eta = gains.eps_valve;
 
   const double x_v = model::play_output(x_v_m_, state.x_sp_m, h);

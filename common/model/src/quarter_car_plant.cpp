@@ -9,7 +9,7 @@
 namespace hil::model {
 
 double valve_opening_m(const ActuatorParams& actuator, double x_v_anchor, double x_sp_m) {
-  return actuator.backlash_enabled ? play_output(x_v_anchor, x_sp_m, actuator.backlash_half_width_m) : x_sp_m;
+  return play_output(x_v_anchor, x_sp_m, actuator.play_half_width_m());
 }
 
 EffectiveRoad effective_road(const PlantParams& params, const PlantVector& x, const road::RoadPoint& road_raw) {
@@ -34,7 +34,7 @@ PlantCoefficients::PlantCoefficients(const PlantParams& p)
       gamma_sqrt_A_p(p.actuator.gamma * std::sqrt(p.actuator.A_p_m2)),
       force_limit(p.actuator.force_limit_n()),
       stroke(p.actuator.spool_stroke_m),
-      play_half_width(p.actuator.backlash_enabled ? p.actuator.backlash_half_width_m : 0.0),
+      play_half_width(p.actuator.play_half_width_m()),
       filter_w(2.0 * std::numbers::pi * p.road_filter.cutoff_hz),
       filter_w2(filter_w * filter_w),
       two_filter_w(2.0 * filter_w) {}
@@ -92,7 +92,7 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
 template <class Layout>
 void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
   const road::SubstepGrid grid{t_s_, t_end_s, n};
-  const detail::SubstepLength len(grid.h_s());
+  const detail::SubstepLength len(grid.h_s);
   // Locals, so the compiler need not assume the state's stores alias the coefficients.
   const PlantCoefficients& c = coeff_;
   detail::PlantScalars x = detail::PlantScalars::from(x_);

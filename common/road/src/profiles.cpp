@@ -40,7 +40,7 @@ void Paper1Road::sample_substeps(const SubstepGrid& grid, int k_first, int count
   // The plant samples the road twice per RK4 sub-step; a sincos each was a
   // third of the simulator's time. sin and cos of t + h/2 from those of t:
   // one rotation, two multiplies and an add each.
-  const double half_h_s = 0.5 * grid.h_s();
+  const double half_h_s = 0.5 * grid.h_s;
   const double cos_d = std::cos(half_h_s);
   const double sin_d = std::sin(half_h_s);
   double sin_t = std::sin(t_first_s);

@@ -38,6 +38,9 @@ struct ActuatorParams {
 
   /// Largest force the supply pressure can hold, P_s A_p [N] (≈ 3413 N).
   double force_limit_n() const { return P_s_pa * A_p_m2; }
+  /// The play's half-width as the models use it: 0 with the play switched off
+  /// (B is then the identity: clamp(x_v, x_sp − 0, x_sp + 0) = x_sp).
+  double play_half_width_m() const { return backlash_enabled ? backlash_half_width_m : 0.0; }
 
   Problems validate(const std::string& prefix = "actuator") const;
 };

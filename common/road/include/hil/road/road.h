@@ -54,14 +54,16 @@ struct RoadPoint {
 /// Times come from the step index, never accumulated (every process computes
 /// the same doubles); the last end is t_end_s exactly.
 struct SubstepGrid {
-  double t_begin_s = 0.0;
-  double t_end_s = 0.0;
-  int n = 1;
+  SubstepGrid(double t_begin, double t_end, int substeps)
+      : t_begin_s(t_begin), t_end_s(t_end), n(substeps), h_s((t_end - t_begin) / substeps) {}
+  double t_begin_s;
+  double t_end_s;
+  int n;
+  double h_s;  ///< (t_end − t_begin)/n, divided once
 
-  double h_s() const { return (t_end_s - t_begin_s) / n; }
-  double start_s(int k) const { return t_begin_s + h_s() * k; }
-  double mid_s(int k) const { return start_s(k) + 0.5 * h_s(); }
-  double end_s(int k) const { return k + 1 == n ? t_end_s : t_begin_s + h_s() * (k + 1); }
+  double start_s(int k) const { return t_begin_s + h_s * k; }
+  double mid_s(int k) const { return start_s(k) + 0.5 * h_s; }
+  double end_s(int k) const { return k + 1 == n ? t_end_s : t_begin_s + h_s * (k + 1); }
 };
 
 /// A road profile as a pure function of time. Implementations are immutable
