@@ -142,28 +142,20 @@ template <class Layout>
   return s;
 }
 
-/// x += (h/6)(k1 + 2 k2 + 2 k3 + k4) component-wise (classic RK4; the
-/// operations in the order Eigen evaluated them before, so results are unchanged).
+/// RK4's weighted sum k1 + 2 k2 + 2 k3 + k4, built up as the stages come:
+/// the same additions in the same order as the textbook formula
+/// ((k1 + 2 k2) + 2 k3) + k4, so results are bit for bit those of keeping all
+/// four k. Keeping them had the 16 XMM registers spill on every stage
+/// (the open-loop sub-step 14 % slower); this way one stage's rates are live.
 template <class Layout>
-[[gnu::always_inline]] inline void rk4_update(PlantScalars& x, double sixth_h, const PlantScalars& k1,
-                                              const PlantScalars& k2, const PlantScalars& k3,
-                                              const PlantScalars& k4) {
-  const auto step = [&](double& xi, double a, double b, double c, double d) {
-    xi += sixth_h * (a + 2.0 * b + 2.0 * c + d);
-  };
-  if constexpr (Layout::mechanics) {
-    step(x.z_s, k1.z_s, k2.z_s, k3.z_s, k4.z_s);
-    step(x.dz_s, k1.dz_s, k2.dz_s, k3.dz_s, k4.dz_s);
-    step(x.z_u, k1.z_u, k2.z_u, k3.z_u, k4.z_u);
-    step(x.dz_u, k1.dz_u, k2.dz_u, k3.dz_u, k4.dz_u);
-  }
-  if constexpr (Layout::actuator) step(x.f_a, k1.f_a, k2.f_a, k3.f_a, k4.f_a);
-  step(x.x_sp, k1.x_sp, k2.x_sp, k3.x_sp, k4.x_sp);
-  if constexpr (Layout::filter) {
-    step(x.z_rf, k1.z_rf, k2.z_rf, k3.z_rf, k4.z_rf);
-    step(x.dz_rf, k1.dz_rf, k2.dz_rf, k3.dz_rf, k4.dz_rf);
-  }
-}
+struct Rk4Sum {
+  explicit Rk4Sum(const PlantScalars& k1) : sum(k1) {}
+  void add_middle(const PlantScalars& k) { sum = stage_point<Layout>(sum, 2.0, k); }  ///< k2, k3
+  void add_last(const PlantScalars& k4) { sum = stage_point<Layout>(sum, 1.0, k4); }
+  /// x + (h/6)·sum: the sub-step's end.
+  PlantScalars step_from(const PlantScalars& x, double sixth_h) const { return stage_point<Layout>(x, sixth_h, sum); }
+  PlantScalars sum;
+};
 
 /// A rate that would push a state beyond a one-sided limit is cut to zero.
 constexpr double stop_at_limits(double value, double rate, double limit) {
@@ -220,12 +212,11 @@ struct ActuatorRate {
   return (base - signed_by(x_v, a * r.other)) - signed_by(x_v, a * r.gain) * r.root;
 }
 
-/// f_a after an RK4 sub-step, f_a0 + (h/6)(k1 + 2 k2 + 2 k3 + k4), with k4's
-/// parts expanded as in margin_at_stage (k4 evaluated at force f_a_at4).
+/// f_a after an RK4 sub-step, f_a0 + (h/6)(k1 + 2 k2 + 2 k3 + k4), from
+/// k123 = k1 + 2 k2 + 2 k3 and k4's parts expanded as in margin_at_stage (k4
+/// evaluated at force f_a_at4).
 [[gnu::always_inline]] inline double f_a_after_substep(const PlantCoefficients& c, double f_a0, double sixth_h,
-                                                       double k1, double k2, double k3, double f_a_at4,
-                                                       const ActuatorRate& r4) {
-  const double k123 = k1 + 2.0 * k2 + 2.0 * k3;
+                                                       double k123, double f_a_at4, const ActuatorRate& r4) {
   if (std::abs(f_a_at4) >= c.force_limit) [[unlikely]] return f_a0 + sixth_h * (k123 + r4.rate);
   return (f_a0 + sixth_h * (k123 + r4.other)) + (sixth_h * r4.gain) * r4.root;
 }
@@ -304,10 +295,13 @@ template <class Layout>
   const double sixth_h = len.sixth_h;
   if constexpr (!Layout::actuator) {
     const PlantScalars k1 = plant_rates<Layout>(c, x, i_sv_clipped_m, r0, x_v_anchor);
+    Rk4Sum<Layout> sum(k1);
     const PlantScalars k2 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k1), i_sv_clipped_m, rm, x_v_anchor);
+    sum.add_middle(k2);
     const PlantScalars k3 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k2), i_sv_clipped_m, rm, x_v_anchor);
-    const PlantScalars k4 = plant_rates<Layout>(c, stage_point<Layout>(x, h, k3), i_sv_clipped_m, r1, x_v_anchor);
-    rk4_update<Layout>(x, sixth_h, k1, k2, k3, k4);
+    sum.add_middle(k3);
+    sum.add_last(plant_rates<Layout>(c, stage_point<Layout>(x, h, k3), i_sv_clipped_m, r1, x_v_anchor));
+    x = sum.step_from(x, sixth_h);
   } else {
     const auto stage = [&](const PlantScalars& p, const road::RoadPoint& r, double x_v, double margin_n,
                            ActuatorRate& a) __attribute__((always_inline)) {
@@ -320,17 +314,22 @@ template <class Layout>
     ActuatorRate a1, a2, a3, a4;
     const double v1 = valve_opening(c, x_v_anchor, x.x_sp);
     const PlantScalars k1 = stage(x, r0, v1, c.force_limit - signed_by(v1, x.f_a), a1);
+    Rk4Sum<Layout> sum(k1);
     const PlantScalars p2 = stage_point<Layout>(x, half_h, k1);
     const double v2 = valve_opening(c, x_v_anchor, p2.x_sp);
     const PlantScalars k2 = stage(p2, rm, v2, margin_at_stage(c, x.f_a, v2, half_h, x.f_a, a1), a2);
+    sum.add_middle(k2);
     const PlantScalars p3 = stage_point<Layout>(x, half_h, k2);
     const double v3 = valve_opening(c, x_v_anchor, p3.x_sp);
     const PlantScalars k3 = stage(p3, rm, v3, margin_at_stage(c, x.f_a, v3, half_h, p2.f_a, a2), a3);
+    sum.add_middle(k3);
     const PlantScalars p4 = stage_point<Layout>(x, h, k3);
     const double v4 = valve_opening(c, x_v_anchor, p4.x_sp);
     const PlantScalars k4 = stage(p4, r1, v4, margin_at_stage(c, x.f_a, v4, h, p3.f_a, a3), a4);
-    const double f_a = f_a_after_substep(c, x.f_a, sixth_h, k1.f_a, k2.f_a, k3.f_a, p4.f_a, a4);
-    rk4_update<PlantLayout<false, Layout::filter, Layout::mechanics>>(x, sixth_h, k1, k2, k3, k4);
+    // f_a from k4's parts (f_a_after_substep); sum.sum.f_a is k1 + 2 k2 + 2 k3 until add_last.
+    const double f_a = f_a_after_substep(c, x.f_a, sixth_h, sum.sum.f_a, p4.f_a, a4);
+    sum.add_last(k4);
+    x = sum.step_from(x, sixth_h);
     x.f_a = f_a;
   }
 }
