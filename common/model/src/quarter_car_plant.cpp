@@ -117,7 +117,11 @@ void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
 
 PlantTruth QuarterCarPlant::truth() const {
   const road::RoadPoint& raw = road_now_;
-  const PlantVector dx = plant_derivative(coeff_, x_, i_sv_applied_m_, raw, x_v_);
+  // The accelerations: eq. (1)-(2)'s rates, without eq. (4)'s root (ḟ_a is not reported).
+  const double i_sv_clipped_m = std::clamp(i_sv_applied_m_, -coeff_.stroke, coeff_.stroke);
+  const detail::PlantScalars dx = detail::with_layout(coeff_, [&](auto layout) {
+    return detail::rates_but_actuator<decltype(layout)>(coeff_, detail::PlantScalars::from(x_), i_sv_clipped_m, raw);
+  });
   const EffectiveRoad road = effective_road(params_, x_, raw);
   const VehicleParams& v = params_.vehicle;
   PlantTruth out;
@@ -126,10 +130,10 @@ PlantTruth QuarterCarPlant::truth() const {
   out.dz_r_mps = road.dz_r_mps;
   out.z_s_m = x_[kZs];
   out.dz_s_mps = x_[kDzs];
-  out.ddz_s_mps2 = dx[kDzs];
+  out.ddz_s_mps2 = dx.dz_s;
   out.z_u_m = x_[kZu];
   out.dz_u_mps = x_[kDzu];
-  out.ddz_u_mps2 = dx[kDzu];
+  out.ddz_u_mps2 = dx.dz_u;
   out.f_a_n = params_.actuator_active ? x_[kFa] : 0.0;
   out.x_sp_m = x_[kXsp];
   out.x_v_m = x_v_;

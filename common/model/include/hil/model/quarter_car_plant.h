@@ -252,8 +252,11 @@ template <class Layout>
     dx.dz_u = (f_susp - f_a + f_tyre) * c.inv_m_u;         // (2)
   }
 
-  // Servo valve (3), end stops.
-  dx.x_sp = stop_at_limits(x.x_sp, (i_sv_clipped_m - x.x_sp) * c.inv_tau, c.stroke);
+  // Servo valve (3). No end-stop test on the rate: it points towards the
+  // clipped command, inside the stroke, so at an end stop it is 0 or points
+  // inwards (stop_at_limits would never cut it). An RK4 overshoot past a stop
+  // is clamped after the sub-step (project_onto_limits).
+  dx.x_sp = (i_sv_clipped_m - x.x_sp) * c.inv_tau;
   return dx;
 }
 
