@@ -214,12 +214,14 @@ TEST(Paper1Road, SubstepSamplesAgreeWithSampleToRoundingAndExactlyAtEachEnd) {
   // Paper1Road rotates sin/cos from instant to instant instead of a sincos
   // each: within a few ulp of the 5 cm amplitude (1e-16 m scale) at every
   // grid instant of the 7 s run, for the rig's 10 sub-steps per 1 ms and for
-  // an advance longer than a chunk (40 sub-steps in chunks of 16); the jumps
+  // an advance longer than a chunk (40 sub-steps in chunks of 16), and for
+  // half-steps beyond the small-angle series (0.1 s in 2: the library's sin
+  // and cos of h/2); the jumps
   // fall on the same instants (zero where sample() is zero), and the last
   // instant of every advance is sample() itself.
   const Paper1Road road;
   double worst_m = 0.0;
-  for (const auto& [dt_s, n] : std::vector<std::pair<double, int>>{{1e-3, 10}, {4e-3, 40}, {1e-2, 7}}) {
+  for (const auto& [dt_s, n] : std::vector<std::pair<double, int>>{{1e-3, 10}, {4e-3, 40}, {1e-2, 7}, {0.1, 2}}) {
     const int advances = static_cast<int>(std::lround(7.0 / dt_s));
     for (int k = 0; k < advances; ++k) {
       const SubstepGrid grid{k * dt_s, (k + 1) * dt_s, n};

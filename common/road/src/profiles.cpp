@@ -17,6 +17,23 @@ double paper1_amplitude_m(double t_s) {
   return 0.0;
 }
 
+/// sin and cos of an angle.
+struct SinCos {
+  double sin, cos;
+};
+
+/// sin d and cos d for the rotation between grid instants. A sub-step's
+/// half-angle is small (5e-5 rad for the rig's 1e-4 s): there the Taylor
+/// series to d⁷ and d⁸ leave less than 1e-19 relative, below the double's
+/// rounding, for a few multiplies instead of a sincos; larger angles take the library's.
+SinCos small_angle_sin_cos(double d) {
+  if (!(std::abs(d) <= 1.0 / 64.0)) return {std::sin(d), std::cos(d)};
+  const double d2 = d * d;
+  const double sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));
+  const double cos_d = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0 + d2 * (1.0 / 40320.0))));
+  return {sin_d, cos_d};
+}
+
 }  // namespace
 
 RoadPoint Paper1Road::sample(double t_s) const {
@@ -38,16 +55,15 @@ void Paper1Road::sample_substeps(const SubstepGrid& grid, int k_first, int count
     return;
   }
   // The plant samples the road twice per RK4 sub-step; a sincos each was a
-  // third of the simulator's time. sin and cos of t + h/2 from those of t:
-  // one rotation, two multiplies and an add each.
-  const double half_h_s = 0.5 * grid.h_s;
-  const double cos_d = std::cos(half_h_s);
-  const double sin_d = std::sin(half_h_s);
-  double sin_t = std::sin(t_first_s);
-  double cos_t = std::cos(t_first_s);
-  const auto advance_half_step = [&] {
-    const double s = sin_t * cos_d + cos_t * sin_d;
-    cos_t = cos_t * cos_d - sin_t * sin_d;
+  // third of the simulator's time. One sincos at the chunk's last instant
+  // (sample()'s own: the advance's end is exact), then sin and cos rotated
+  // back by h/2 from instant to instant, two multiplies and an add each.
+  const SinCos half_step = small_angle_sin_cos(0.5 * grid.h_s);
+  double sin_t = std::sin(t_last_s);
+  double cos_t = std::cos(t_last_s);
+  const auto back_half_step = [&] {
+    const double s = sin_t * half_step.cos - cos_t * half_step.sin;
+    cos_t = cos_t * half_step.cos + sin_t * half_step.sin;
     sin_t = s;
   };
   const auto at = [&](double t_s) -> RoadPoint {
@@ -55,12 +71,12 @@ void Paper1Road::sample_substeps(const SubstepGrid& grid, int k_first, int count
     if (amplitude_m == 0.0) return {0.0, 0.0};
     return {amplitude_m * sin_t, amplitude_m * cos_t};
   };
-  for (int j = 0; j < count; ++j) {
+  for (int j = count - 1; j >= 0; --j) {
     const int k = k_first + j;
-    advance_half_step();
+    end[j] = at(grid.end_s(k));  // the last: amplitude·sin, amplitude·cos of t_end, as sample() forms them
+    back_half_step();
     mid[j] = at(grid.mid_s(k));
-    advance_half_step();
-    end[j] = k + 1 == grid.n ? sample(grid.t_end_s) : at(grid.end_s(k));
+    back_half_step();
   }
 }
 

@@ -31,9 +31,9 @@ class Paper1Road final : public Road {
 
   Paper1Road() = default;
   RoadPoint sample(double t_s) const override;
-  /// sin and cos at the chunk's first instant, then rotated by h/2 from
-  /// instant to instant (≤ 2·count rotations of ≈ 1 ulp each; the error
-  /// bound is tested), exact at grid.t_end_s; zeros outside the pieces.
+  /// sin and cos at the chunk's last instant (as sample() has them: exact at
+  /// grid.t_end_s), then rotated back by h/2 from instant to instant (≤ 2·count
+  /// rotations of ≈ 1 ulp each; the error bound is tested); zeros outside the pieces.
   void sample_substeps(const SubstepGrid& grid, int k_first, int count, RoadPoint* mid,
                        RoadPoint* end) const override;
   std::string describe() const override;
