@@ -66,16 +66,27 @@ void Paper1Road::sample_substeps(const SubstepGrid& grid, int k_first, int count
     cos_t = cos_t * half_step.cos + sin_t * half_step.sin;
     sin_t = s;
   };
-  const auto at = [&](double t_s) -> RoadPoint {
-    const double amplitude_m = paper1_amplitude_m(t_s);
+  const auto at = [&](double amplitude_m) -> RoadPoint {
     if (amplitude_m == 0.0) return {0.0, 0.0};
     return {amplitude_m * sin_t, amplitude_m * cos_t};
   };
+  // The amplitude once for a chunk inside one piece (all but the four chunks
+  // that hold a jump), else at each instant.
+  const double first_amplitude_m = paper1_amplitude_m(t_first_s);
+  if (first_amplitude_m == paper1_amplitude_m(t_last_s) && first_amplitude_m != 0.0) {
+    for (int j = count - 1; j >= 0; --j) {
+      end[j] = at(first_amplitude_m);  // the last: amplitude·sin, amplitude·cos of t_end, as sample() forms them
+      back_half_step();
+      mid[j] = at(first_amplitude_m);
+      back_half_step();
+    }
+    return;
+  }
   for (int j = count - 1; j >= 0; --j) {
     const int k = k_first + j;
-    end[j] = at(grid.end_s(k));  // the last: amplitude·sin, amplitude·cos of t_end, as sample() forms them
+    end[j] = at(paper1_amplitude_m(grid.end_s(k)));
     back_half_step();
-    mid[j] = at(grid.mid_s(k));
+    mid[j] = at(paper1_amplitude_m(grid.mid_s(k)));
     back_half_step();
   }
 }
