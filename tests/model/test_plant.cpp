@@ -226,9 +226,11 @@ TEST(QuarterCarPlant, BlockedActuatorWithLeakageMatchesIndependentQuadrature) {
 
 /// One advance the textbook way, as a second method for the integrator: classic
 /// RK4 on plant_derivative() with Eigen vectors, the road sampled one instant at
-/// a time, the play memory frozen within each sub-step, then the limits
-/// projected (what quarter_car_plant.h documents). The plant evaluates eq. (4)
-/// from the previous stage's parts and the road in chunks; this does neither.
+/// a time, the play memory frozen within each sub-step, the spool's end stops
+/// applied to each stage's rate (at a stop ẋ_sp may only point inwards), then
+/// the limits projected (what quarter_car_plant.h documents). The plant
+/// evaluates eq. (4) from the previous stage's parts, the road in chunks, and
+/// leaves the spool's rate untested (it can only point inwards); this does none of that.
 PlantVector textbook_advance(const PlantParams& p, const road::Road& road, PlantVector x, double& x_v, double t0,
                              double t1, double i_sv, int n) {
   const double h = (t1 - t0) / n;
@@ -238,10 +240,15 @@ PlantVector textbook_advance(const PlantParams& p, const road::Road& road, Plant
     const double ta = t0 + h * k;
     const double tb = k + 1 == n ? t1 : t0 + h * (k + 1);
     const double tm = ta + 0.5 * h;
-    const PlantVector k1 = plant_derivative(p, x, i_sv, road.sample(ta), x_v);
-    const PlantVector k2 = plant_derivative(p, x + 0.5 * h * k1, i_sv, road.sample(tm), x_v);
-    const PlantVector k3 = plant_derivative(p, x + 0.5 * h * k2, i_sv, road.sample(tm), x_v);
-    const PlantVector k4 = plant_derivative(p, x + h * k3, i_sv, road.sample(tb), x_v);
+    const auto rate = [&](const PlantVector& at, double t) {
+      PlantVector dx = plant_derivative(p, at, i_sv, road.sample(t), x_v);
+      if ((at[kXsp] >= stroke && dx[kXsp] > 0.0) || (at[kXsp] <= -stroke && dx[kXsp] < 0.0)) dx[kXsp] = 0.0;
+      return dx;
+    };
+    const PlantVector k1 = rate(x, ta);
+    const PlantVector k2 = rate(x + 0.5 * h * k1, tm);
+    const PlantVector k3 = rate(x + 0.5 * h * k2, tm);
+    const PlantVector k4 = rate(x + h * k3, tb);
     x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     x[kXsp] = std::clamp(x[kXsp], -stroke, stroke);
     x[kFa] = p.actuator_active ? std::clamp(x[kFa], -limit, limit) : 0.0;
@@ -251,7 +258,8 @@ PlantVector textbook_advance(const PlantParams& p, const road::Road& road, Plant
 }
 
 TEST(QuarterCarPlant, IntegratorIsClassicRk4OverTheRightHandSide) {
-  // Random states (force anywhere in ±P_s A_p, a tenth of them on a limit),
+  // Random states (force anywhere in ±P_s A_p, a tenth of them on a limit, a
+  // tenth with the spool on an end stop),
   // commands beyond the stroke, every switch combination; one advance from each. Agreement to rounding: the arrangements differ
   // only in the order of floating-point operations.
   std::mt19937_64 rng(7);
@@ -273,6 +281,7 @@ TEST(QuarterCarPlant, IntegratorIsClassicRk4OverTheRightHandSide) {
           x << 0.1 * u(rng), 1.0 * u(rng), 0.05 * u(rng), 2.0 * u(rng), limit * u(rng), stroke * u(rng),
               0.05 * u(rng), 1.0 * u(rng);
           if (c % 10 == 0) x[kFa] = (c % 20 == 0 ? 1.0 : -1.0) * limit;
+          if (c % 10 == 1) x[kXsp] = (c % 20 == 1 ? 1.0 : -1.0) * stroke;  // on an end stop
           if (!actuator) x[kFa] = 0.0;
           if (!filter) x[kZrf] = x[kDzrf] = 0.0;
           const double t0 = 7.0 * (0.5 + 0.5 * u(rng));
@@ -352,6 +361,31 @@ TEST(QuarterCarPlant, PassiveModeHasNoActuatorForceAndClosedValveLocks) {
   // moves (the leakage β lets it creep, so not exactly by the stiffness ratio).
   EXPECT_LT(max_travel_locked, 0.05 * max_travel_passive);
   EXPECT_LT(std::abs(l.truth().f_a_n), locked.actuator.force_limit_n());
+}
+
+TEST(QuarterCarPlant, SpoolLeavesAnEndStopTowardsTheCommandAndStaysForACommandBeyondIt) {
+  // Eq. (3) under a held command from an end stop: x_sp(t) = i + (x0 − i) e^(−t/τ)
+  // once the command points inwards; pinned at the stop when the command
+  // (clipped to the stroke) points outwards. Checked against the exact solution
+  // (RK4's error at h/τ = 0.003 is ~1e-14 of the stroke), so a spool that stuck
+  // to its stop, or crossed it, fails.
+  ConstantRoad road(0.0);
+  PlantParams p;
+  const double stroke = p.actuator.spool_stroke_m;
+  const double tau = p.actuator.tau_s;
+  for (const double side : {1.0, -1.0}) {
+    QuarterCarPlant plant(p, road);
+    PlantVector x = PlantVector::Zero();
+    x[kXsp] = side * stroke;
+    plant.set_state(x, 0.0);
+    plant.advance(-side * 0.5 * stroke, 2e-3);  // inwards
+    const double expected = -side * 0.5 * stroke + side * 1.5 * stroke * std::exp(-2e-3 / tau);
+    EXPECT_NEAR(plant.state()[kXsp], expected, 1e-12 * stroke) << "side " << side;
+
+    plant.set_state(x, 0.0);
+    plant.advance(side * 3.0 * stroke, 2e-3);  // beyond the stop: clipped to it
+    EXPECT_EQ(plant.state()[kXsp], side * stroke) << "side " << side;
+  }
 }
 
 TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {
