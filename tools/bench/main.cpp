@@ -5,7 +5,8 @@
 //   hil bench --duration 2 --raw-duration 2 --no-google --out b.json   # quick
 //
 //  1. every Google Benchmark program beside this executable (bench_sim,
-//     bench_fuzzy, ...: bench_* except bench_dds), JSON collected;
+//     bench_fuzzy, ...: bench_* except bench_dds), JSON collected; bench_sim
+//     repeated (--sim-repetitions) and reported as the median with the range;
 //  2. (a) bench_dds: a raw Fast DDS ring with the rig loop's 4 hops (plant ->
 //     ingest -> force -> valve -> plant) at 1 kHz, round trip p50/p99/max
 //     (wait-set and listener wake-ups), and the same ring over pipes (the
@@ -28,6 +29,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -35,6 +37,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -149,6 +152,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int domain = -1;
   bool no_google = false, no_raw = false, no_realtime = false, no_lockstep = false, collect = false;
+  int sim_repetitions = 5;
   std::string work_dir;
   cli.add_option("--out,-o", out_path, "JSON with every figure");
   cli.add_option("--duration", duration_s, "seconds of the real-time rig run (b)")->capture_default_str();
@@ -169,6 +173,11 @@ int main(int argc, char** argv) {
   double monitor_phase_s = 6.0;
   cli.add_option("--monitor-phase-s", monitor_phase_s, "(d): seconds of each phase")->capture_default_str();
   cli.add_flag("--no-google", no_google, "skip the Google Benchmark programs (bench_sim, bench_fuzzy, ...)");
+  cli.add_option("--sim-repetitions", sim_repetitions,
+                 "bench_sim's repetitions: its figures and issue 2's targets are their median (one 0.5 s sample "
+                 "moves by several % on a shared machine)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cli.add_flag("--no-raw", no_raw, "skip (a)");
   cli.add_flag("--no-realtime", no_realtime, "skip (b)");
   cli.add_flag("--no-lockstep", no_lockstep, "skip (c)");
@@ -208,9 +217,15 @@ int main(int argc, char** argv) {
       const std::string n = p.filename().string();
       std::cout << "\n== " << n << " ==\n";
       const fs::path js = work / (n + ".json");
-      const int rc = run({p.string(), "--benchmark_format=console", "--benchmark_out_format=json",
-                          "--benchmark_out=" + js.string()},
-                         work / (n + ".log"), true);
+      std::vector<std::string> args = {p.string(), "--benchmark_format=console", "--benchmark_out_format=json",
+                                       "--benchmark_out=" + js.string()};
+      const bool repeated = n == "bench_sim" && sim_repetitions > 1;
+      if (repeated) {
+        // Every repetition in the JSON, the aggregates on the console.
+        args.insert(args.end(), {"--benchmark_repetitions=" + std::to_string(sim_repetitions),
+                                 "--benchmark_display_aggregates_only=true"});
+      }
+      const int rc = run(args, work / (n + ".log"), true);
       const auto j = read_json(js);
       if (rc != 0 || !j) {
         ++failures;
@@ -218,19 +233,36 @@ int main(int argc, char** argv) {
         continue;
       }
       g[n] = *j;
+      // With repetitions: each benchmark's median, and the range of its repetitions.
+      std::map<std::string, std::pair<double, double>> rt_range;
       for (const auto& b : (*j)["benchmarks"]) {
-        std::cout << "  " << b.value("name", "") << ": "
+        if (!repeated || b.value("run_type", "") != "iteration" || !b.contains("rt_factor")) continue;
+        const double v = num(b, "rt_factor");
+        auto [it, fresh] = rt_range.try_emplace(b.value("run_name", ""), v, v);
+        if (!fresh) it->second = {std::min(it->second.first, v), std::max(it->second.second, v)};
+      }
+      for (const auto& b : (*j)["benchmarks"]) {
+        if (repeated && b.value("aggregate_name", "") != "median") continue;
+        const std::string name = repeated ? b.value("run_name", "") : b.value("name", "");
+        std::cout << "  " << name << (repeated ? " (median of " + std::to_string(sim_repetitions) + ")" : "") << ": "
                   << fmt(-1, num(b, "real_time")) << " " << b.value("time_unit", "");
         for (const char* c : {"rt_factor", "steps_per_s", "items_per_second"}) {
           if (b.contains(c)) std::cout << ", " << c << " " << fmt(-1, num(b, c));
         }
+        const auto range = rt_range.find(name);
+        if (range != rt_range.end()) {
+          std::cout << " (repetitions " << fmt(-1, range->second.first) << " .. " << fmt(-1, range->second.second) << ")";
+        }
         std::cout << "\n";
         // Issue 2's target: the 7 s paper scenario passive and open loop at >= 2000x real time.
-        const std::string name = b.value("name", "");
         if (n == "bench_sim" && (name == "BM_Paper7s_Passive" || name == "BM_Paper7s_OpenLoopActuator")) {
           const double rtf = num(b, "rt_factor");
-          sim_targets[name == "BM_Paper7s_Passive" ? "sim_passive_ge_2000x_real_time" : "sim_open_loop_ge_2000x_real_time"] =
-              {{"value", rtf}, {"target", 2000.0}, {"met", rtf >= 2000.0}};
+          json t = {{"value", rtf}, {"target", 2000.0}, {"met", rtf >= 2000.0}, {"repetitions", repeated ? sim_repetitions : 1}};
+          if (range != rt_range.end()) {
+            t["min"] = range->second.first;
+            t["max"] = range->second.second;
+          }
+          sim_targets[name == "BM_Paper7s_Passive" ? "sim_passive_ge_2000x_real_time" : "sim_open_loop_ge_2000x_real_time"] = t;
         }
       }
     }
@@ -462,6 +494,10 @@ int main(int argc, char** argv) {
   for (const auto& [name, t] : targets.items()) {
     std::cout << "  " << name << ": " << t["value"] << " (target " << t["target"] << "): "
               << (t["met"].get<bool>() ? "met" : "NOT met");
+    if (t.contains("min")) {
+      std::cout << "; median of " << t["repetitions"] << " repetitions, " << fmt(-1, t["min"].get<double>()) << " .. "
+                << fmt(-1, t["max"].get<double>());
+    }
     if (t.contains("os_floor_pipe_ring_over_period")) {
       std::cout << "; OS floor: the pipe ring had " << t["os_floor_pipe_ring_over_period"] << " round trips over one period in "
                 << t["os_floor_seconds"] << " s";
