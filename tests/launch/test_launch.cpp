@@ -3,6 +3,7 @@
 // leave nothing in /dev/shm; restart policies; the deploy/ rig layouts run;
 // every binary answers --help.
 #include <algorithm>
+#include <map>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -367,6 +368,42 @@ TEST(Bench, QuickRunReportsEveryFigure) {
   EXPECT_EQ(j["targets"]["zero_deadline_misses"]["os_floor_pipe_ring_over_period"].get<double>(),
             j["raw_ring"]["BM_PipeRing/hops:4"]["over_period"].get<double>());
   EXPECT_EQ(join(shm.orphans()), "");
+  fs::remove_all(dir);
+}
+
+TEST(Bench, SimTargetsAreTheMediansOfBenchSimsRepetitions) {
+  // Issue 2's two targets from bench_sim alone (no DDS): each reported value
+  // must be the median of its repetitions as bench_sim's own JSON lists them,
+  // with their range, and "met" must follow the 2000x threshold. Programs with
+  // no benchmark matching the filter are skipped, not failures.
+  const auto dir = temp_dir("bench_sim");
+  const auto r = run({bin("hil-bench"), "--no-raw", "--no-realtime", "--no-lockstep", "--no-monitor", "--google-filter",
+                      "^BM_Paper7s_(Passive|OpenLoopActuator)$", "--google-min-time", "0.05", "--sim-repetitions", "3",
+                      "--out", (dir / "bench.json").string(), "--work-dir", (dir / "work").string()},
+                     dir / "bench.log", 180s);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = load_json(dir / "bench.json");
+  ASSERT_EQ(j["google_benchmark"].size(), 1U) << j["google_benchmark"].dump(2);  // bench_sim only
+  std::map<std::string, std::vector<double>> repetitions;
+  for (const auto& b : j["google_benchmark"]["bench_sim"]["benchmarks"]) {
+    if (b["run_type"] == "iteration") repetitions[b["run_name"].get<std::string>()].push_back(b["rt_factor"].get<double>());
+  }
+  ASSERT_EQ(repetitions.size(), 2U);
+  const std::map<std::string, std::string> target_of = {{"BM_Paper7s_Passive", "sim_passive_ge_2000x_real_time"},
+                                                        {"BM_Paper7s_OpenLoopActuator", "sim_open_loop_ge_2000x_real_time"}};
+  for (auto& [name, values] : repetitions) {
+    ASSERT_EQ(values.size(), 3U) << name;
+    std::sort(values.begin(), values.end());
+    ASSERT_TRUE(j["targets"].contains(target_of.at(name))) << j["targets"].dump(2);
+    const auto& t = j["targets"][target_of.at(name)];
+    EXPECT_DOUBLE_EQ(t["value"].get<double>(), values[1]) << name;
+    EXPECT_EQ(t["min"].get<double>(), values.front()) << name;
+    EXPECT_EQ(t["max"].get<double>(), values.back()) << name;
+    EXPECT_EQ(t["repetitions"].get<int>(), 3) << name;
+    EXPECT_EQ(t["target"].get<double>(), 2000.0) << name;
+    EXPECT_EQ(t["met"].get<bool>(), values[1] >= 2000.0) << name;
+  }
+  EXPECT_NE(r.output.find("BM_Paper7s_OpenLoopActuator (median of 3)"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,8 @@
 //
 //   hil bench --out out/bench.json                    # the documented figures (60 s real-time run)
 //   hil bench --duration 2 --raw-duration 2 --no-google --out b.json   # quick
+//   hil bench --no-raw --no-realtime --no-lockstep --no-monitor --google-filter BM_Paper7s_
+//                                                      # issue 2's simulator targets only
 //
 //  1. every Google Benchmark program beside this executable (bench_sim,
 //     bench_fuzzy, ...: bench_* except bench_dds), JSON collected; bench_sim
@@ -178,6 +180,14 @@ int main(int argc, char** argv) {
                  "moves by several % on a shared machine)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  std::string google_filter;
+  cli.add_option("--google-filter", google_filter,
+                 "only the Google Benchmark benchmarks matching this regex (--benchmark_filter of each program; a "
+                 "program with none is skipped)");
+  double google_min_time_s = 0.0;
+  cli.add_option("--google-min-time", google_min_time_s,
+                 "seconds each Google Benchmark sample runs at least (--benchmark_min_time; default the library's 0.5)")
+      ->check(CLI::PositiveNumber);
   cli.add_flag("--no-raw", no_raw, "skip (a)");
   cli.add_flag("--no-realtime", no_realtime, "skip (b)");
   cli.add_flag("--no-lockstep", no_lockstep, "skip (c)");
@@ -225,8 +235,15 @@ int main(int argc, char** argv) {
         args.insert(args.end(), {"--benchmark_repetitions=" + std::to_string(sim_repetitions),
                                  "--benchmark_display_aggregates_only=true"});
       }
+      if (!google_filter.empty()) args.push_back("--benchmark_filter=" + google_filter);
+      if (google_min_time_s > 0.0) args.push_back("--benchmark_min_time=" + std::to_string(google_min_time_s));
       const int rc = run(args, work / (n + ".log"), true);
       const auto j = read_json(js);
+      if (rc == 0 && !j && !google_filter.empty() &&
+          tail(work / (n + ".log")).find("Failed to match any benchmarks") != std::string::npos) {
+        std::cout << "  no benchmark of " << n << " matches --google-filter\n";
+        continue;
+      }
       if (rc != 0 || !j) {
         ++failures;
         std::cout << "  " << n << " failed (exit " << rc << "):\n" << tail(work / (n + ".log"));
