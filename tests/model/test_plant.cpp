@@ -6,9 +6,12 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "hil/model/quarter_car_plant.h"
 
@@ -388,6 +391,59 @@ TEST(QuarterCarPlant, SpoolLeavesAnEndStopTowardsTheCommandAndStaysForACommandBe
   }
 }
 
+TEST(QuarterCarPlant, AvxInnerLoopGivesTheBaselineBitsInEveryLayout) {
+  // The two compilations of the integrator's loop (IntegratorIsa) must be the
+  // same arithmetic: every state, bit for bit, at every step, for each layout
+  // (actuator, road filter, held mechanics, play) on a rough road under a
+  // command that hits both end stops.
+  if (!integrator_isa_supported(IntegratorIsa::avx)) {
+    GTEST_SKIP() << "this CPU has no AVX: only the baseline loop can run here";
+  }
+  RoughRoad road;
+  int compared = 0;
+  double largest_force_fraction = 0.0;
+  for (const bool actuator : {false, true}) {
+    for (const bool filter : {false, true}) {
+      for (const bool hold : {false, true}) {
+        for (const bool backlash : {false, true}) {
+          PlantParams params;
+          params.actuator_active = actuator;
+          params.road_filter.enabled = filter;
+          params.hold_mechanics = hold;
+          params.actuator.backlash_enabled = backlash;
+          QuarterCarPlant baseline(params, road);
+          QuarterCarPlant avx(params, road);
+          baseline.set_integrator_isa(IntegratorIsa::baseline);
+          avx.set_integrator_isa(IntegratorIsa::avx);
+          ASSERT_EQ(baseline.integrator_isa(), IntegratorIsa::baseline);
+          ASSERT_EQ(avx.integrator_isa(), IntegratorIsa::avx);
+          std::mt19937_64 rng(7);
+          std::uniform_real_distribution<double> cmd(-3e-3, 3e-3);  // beyond the stroke on purpose
+          double i_sv = 0.0;
+          for (int k = 0; k < 2000; ++k) {
+            if (k % 5 == 0) i_sv = cmd(rng);
+            baseline.advance(i_sv, 1e-3);
+            avx.advance(i_sv, 1e-3);
+            for (int i = 0; i < 8; ++i) {
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(avx.state()[i]), std::bit_cast<std::uint64_t>(baseline.state()[i]))
+                  << "state " << i << " step " << k << " actuator " << actuator << " filter " << filter << " hold "
+                  << hold << " backlash " << backlash;
+            }
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(avx.x_v_m()), std::bit_cast<std::uint64_t>(baseline.x_v_m()));
+            largest_force_fraction =
+                std::max(largest_force_fraction, std::abs(baseline.state()[kFa]) / params.actuator.force_limit_n());
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 16 * 2000);
+  EXPECT_GT(largest_force_fraction, 0.99);  // the comparison reached the relief limit's neighbourhood
+  EXPECT_EQ(best_integrator_isa(), IntegratorIsa::avx);
+  EXPECT_EQ(QuarterCarPlant(PlantParams{}, road).integrator_isa(), IntegratorIsa::avx);
+}
+
 TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {
   ConstantRoad road(0.0);
   PlantParams params;
@@ -395,6 +451,48 @@ TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {
   EXPECT_EQ(plant.substeps_for(1e-3), 10);
   EXPECT_EQ(plant.substeps_for(1.05e-3), 11);
   EXPECT_EQ(plant.substeps_for(1e-5), 1);
+}
+
+TEST(QuarterCarPlant, SubstepCountFromItsCacheEqualsTheFormulaEverywhere) {
+  // substeps_for keeps the last count for a band of intervals; every answer
+  // must equal max(1, ceil(dt/h − 1e-9)) computed afresh, at and around each
+  // band's edges (ulps apart), along fixed-rate grids (the simulator's
+  // (k+1)·dt − k·dt) and in random order, for several maximum steps.
+  ConstantRoad road(0.0);
+  std::mt19937_64 rng(3);
+  int checked = 0;
+  for (const double h : {1e-4, 3e-5, 1e-3 / 3.0, 2.5e-4}) {
+    PlantParams params;
+    params.integrator.max_step_s = h;
+    QuarterCarPlant plant(params, road);
+    const auto formula = [h](double dt) { return std::max(1, static_cast<int>(std::ceil(dt / h - 1e-9))); };
+    std::vector<double> dts;
+    for (int n = 1; n <= 40; ++n) {
+      for (const double edge : {(n + 1e-9) * h, (n - 1 + 1e-9) * h, n * h}) {
+        double below = edge, above = edge;
+        for (int u = 0; u < 4; ++u) {
+          dts.push_back(below);
+          dts.push_back(above);
+          below = std::nextafter(below, 0.0);
+          above = std::nextafter(above, 1.0);
+        }
+        dts.push_back(edge * (1.0 + 1e-12));
+        dts.push_back(edge * (1.0 - 1e-12));
+      }
+    }
+    for (const double rate_dt : {1e-3, 1.05e-3, 5e-4, 1e-3 / 3.0}) {
+      for (int k = 0; k < 20000; ++k) dts.push_back(static_cast<double>(k + 1) * rate_dt - static_cast<double>(k) * rate_dt);
+    }
+    dts.insert(dts.end(), {0.0, -1e-3, 1e-12, h, 2 * h});
+    const std::size_t ordered = dts.size();
+    std::uniform_int_distribution<std::size_t> pick(0, ordered - 1);
+    for (std::size_t i = 0; i < ordered; ++i) dts.push_back(dts[pick(rng)]);  // the same values, out of order
+    for (const double dt : dts) {
+      ASSERT_EQ(plant.substeps_for(dt), formula(dt)) << "dt " << dt << " h " << h;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 4 * 2 * 80000);
 }
 
 TEST(PlantParams, EveryInvalidValueIsNamed) {

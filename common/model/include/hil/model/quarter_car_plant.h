@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string_view>
 #include <type_traits>
 
 #include "hil/core/signals.h"
@@ -370,6 +371,17 @@ EffectiveRoad effective_road(const PlantParams& params, const PlantVector& x,
 /// Spool position at the orifice for spool position x_sp.
 double valve_opening_m(const ActuatorParams& actuator, double x_v_anchor, double x_sp_m);
 
+/// Which instruction set the integrator's inner loop is compiled for. Both
+/// give the same results bit for bit (the same IEEE operations in the same
+/// order; tested); avx only encodes them more compactly (docs/performance.md).
+enum class IntegratorIsa { baseline, avx };
+
+/// Whether this CPU runs `isa` (baseline: always).
+bool integrator_isa_supported(IntegratorIsa isa);
+/// The fastest supported: what a plant uses unless told otherwise.
+IntegratorIsa best_integrator_isa();
+std::string_view to_string(IntegratorIsa isa);
+
 class QuarterCarPlant {
  public:
   /// @throws ConfigError listing every invalid parameter.
@@ -400,6 +412,11 @@ class QuarterCarPlant {
   /// Number of RK4 sub-steps advance(dt_s) takes.
   int substeps_for(double dt_s) const;
 
+  /// The inner loop's instruction set (best_integrator_isa() by default).
+  /// @throws std::invalid_argument if this CPU does not support `isa`.
+  void set_integrator_isa(IntegratorIsa isa);
+  IntegratorIsa integrator_isa() const { return isa_; }
+
  private:
   void project_onto_limits();
   /// advance_to's sub-steps for one PlantLayout.
@@ -418,6 +435,13 @@ class QuarterCarPlant {
   std::array<road::RoadPoint, kRoadChunk> road_mid_{};
   std::array<road::RoadPoint, kRoadChunk> road_end_{};
   double i_sv_applied_m_ = 0.0;
+  /// substeps_for's last count and the band of intervals that give it (empty at first).
+  struct SubstepBand {
+    double lo_s = 0.0, hi_s = 0.0;
+    int n = 1;
+  };
+  mutable SubstepBand substeps_band_;
+  IntegratorIsa isa_ = best_integrator_isa();
 };
 
 }  // namespace hil::model
