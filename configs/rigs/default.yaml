@@ -46,8 +46,10 @@ timing:
 #   rig_command: reliable, keep_last 16, volatile
 #   rig_status: reliable, keep_last 16, transient_local
 #   health: reliable, keep_last 16, volatile
+#   every topic: heartbeat_period_s 0.1 (a sample lost in transport is sent
+#     again within 0.1 s; Fast DDS's own default is 3 s)
 # Keys: reliability, history, depth, durability, deadline_s, liveliness,
-# lease_duration_s, data_sharing (hil/transport/qos.h).
+# lease_duration_s, data_sharing, heartbeat_period_s (hil/transport/qos.h).
 qos: {}
 
 safe_state:

@@ -5,10 +5,22 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <iostream>
+#include <set>
 #include <string>
 
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+
+#include <atomic>
+#include <memory>
+#include <thread>
 
 #include "test_util.h"
 
@@ -51,7 +63,10 @@ deadline_s: 0.0025
 liveliness: manual_by_topic
 lease_duration_s: 0.5
 data_sharing: off
+heartbeat_period_s: 0.25
 )", "test");
+  EXPECT_DOUBLE_EQ(*q.heartbeat_period_s, 0.25);
+  EXPECT_FALSE(QosConfig::from_yaml_string("{heartbeat_period_s: default}", "t").heartbeat_period_s.has_value());
   EXPECT_EQ(q.reliability, Reliability::best_effort);
   EXPECT_EQ(q.depth, 7);
   EXPECT_EQ(q.durability, Durability::transient_local);
@@ -93,6 +108,10 @@ TEST(Qos, EveryErrorNamed) {
       {"{lease_duration_s: none}", "lease_duration_s"},     // the word is 'infinite'
       {"{liveliness: manual_by_topic}", "lease_duration_s"},  // manual needs a finite lease
       {"{data_sharing: on}", "data_sharing"},
+      {"{heartbeat_period_s: 0}", "heartbeat_period_s"},
+      {"{heartbeat_period_s: 0.0001}", "heartbeat_period_s"},  // below 1 ms
+      {"{heartbeat_period_s: .inf}", "heartbeat_period_s"},
+      {"{heartbeat_period_s: none}", "heartbeat_period_s"},    // the word is 'default'
   };
   for (const auto& c : cases) {
     const Problems p = problems_of(c.yaml);
@@ -165,6 +184,7 @@ deadline_s: 0.002
 liveliness: manual_by_topic
 lease_duration_s: 0.3
 data_sharing: off
+heartbeat_period_s: 0.05
 )", "test");
   {
     Participant p(loopback(102, "qos"));
@@ -183,6 +203,7 @@ data_sharing: off
     EXPECT_EQ(wq.liveliness().lease_duration, eprosima::fastrtps::Duration_t(0, 300000000));
     EXPECT_EQ(wq.liveliness().announcement_period, eprosima::fastrtps::Duration_t(0, 100000000));
     EXPECT_EQ(wq.data_sharing().kind(), dds::OFF);
+    EXPECT_EQ(wq.reliable_writer_qos().times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 50000000));
 
     const dds::DataReaderQos rq = r.native()->get_qos();
     EXPECT_EQ(rq.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
@@ -204,6 +225,9 @@ data_sharing: off
     EXPECT_EQ(w2.native()->get_qos().deadline().period, eprosima::fastrtps::c_TimeInfinite);
     EXPECT_EQ(w2.native()->get_qos().liveliness().kind, dds::AUTOMATIC_LIVELINESS_QOS);
     EXPECT_EQ(w2.native()->get_qos().data_sharing().kind(), dds::AUTO);
+    // No heartbeat_period_s: the base QoS's (Fast DDS's 3 s) stays.
+    EXPECT_EQ(w2.native()->get_qos().reliable_writer_qos().times.heartbeatPeriod,
+              dds::DataWriterQos().reliable_writer_qos().times.heartbeatPeriod);
     EXPECT_EQ(r2.native()->get_qos().reliability().kind, dds::BEST_EFFORT_RELIABILITY_QOS);
     EXPECT_EQ(r2.native()->get_qos().history().kind, dds::KEEP_ALL_HISTORY_QOS);
 
@@ -218,6 +242,118 @@ data_sharing: off
     bad.depth = 0;
     EXPECT_THROW((Writer<hil_idl::Gains>(p, "hil/gains2", bad)), hil::ConfigError);
     EXPECT_THROW((Reader<hil_idl::Gains>(p, "hil/gains2", bad)), hil::ConfigError);
+  }
+}
+
+/// A writer whose transport loses the first sending of samples
+/// [drop_from, drop_to) (a full socket buffer at a starved reader, as on a
+/// loaded machine), as raw Fast DDS over the test shim transport on
+/// 127.0.0.1, with the QoS `q` applied by to_writer_qos.
+class LossyWriter {
+ public:
+  LossyWriter(std::uint32_t domain, const QosConfig& q, int drop_from, int drop_to) {
+    auto shim = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    shim->interfaceWhiteList = {"127.0.0.1"};
+    shim->maxInitialPeersRange = 100;
+    shim->drop_data_messages_filter_ = [this, drop_from, drop_to](eprosima::fastrtps::rtps::CDRMessage_t&) {
+      const int n = data_messages_.fetch_add(1);
+      const bool drop = n >= drop_from && n < drop_to;
+      if (drop) dropped_.fetch_add(1);
+      return drop;
+    };
+    dds::DomainParticipantQos pq;
+    pq.name("lossy_writer");
+    pq.transport().use_builtin_transports = false;
+    pq.transport().user_transports.push_back(shim);
+    eprosima::fastrtps::rtps::Locator_t peer;
+    peer.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+    pq.wire_protocol().builtin.initialPeersList.push_back(peer);
+    pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {0, 200000000};
+    participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain, pq);
+    type_ = dds::TypeSupport(new TopicTraits<hil_idl::PlantState>::PubSubType());
+    type_.register_type(participant_);
+    topic_ = participant_->create_topic("hil/plant_state", type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    writer_ = publisher_->create_datawriter(topic_, to_writer_qos(q, dds::DataWriterQos()));
+  }
+  ~LossyWriter() {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  LossyWriter(const LossyWriter&) = delete;
+  LossyWriter& operator=(const LossyWriter&) = delete;
+  dds::DataWriter* writer() const { return writer_; }
+  int dropped() const { return dropped_.load(); }
+  bool wait_for_matched(std::chrono::nanoseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    dds::PublicationMatchedStatus st;
+    while (std::chrono::steady_clock::now() < until) {
+      if (writer_->get_publication_matched_status(st) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+          st.current_count >= 1) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  std::atomic<int> data_messages_{0};
+  std::atomic<int> dropped_{0};
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::TypeSupport type_;
+  dds::Topic* topic_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::DataWriter* writer_ = nullptr;
+};
+
+TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget) {
+  // The last 20 of 300 samples are lost on their first way out: nothing
+  // later tells the reader of the gap but the writer's heartbeat. With the
+  // rig's 0.1 s heartbeat the writer's wait for acknowledgements (what a
+  // rig process does before it exits, ServiceRuntime) ends well inside its
+  // 2 s budget and the reader has every sample; with Fast DDS's default 3 s
+  // period it cannot (the first periodic heartbeat comes after the budget).
+  for (const bool rig_heartbeat : {true, false}) {
+    QosConfig q;
+    q.reliability = Reliability::reliable;
+    q.depth = 1000;
+    q.data_sharing = DataSharing::off;
+    if (rig_heartbeat) q.heartbeat_period_s = 0.1;
+    Participant rp(loopback(121, rig_heartbeat ? "lossy_reader_a" : "lossy_reader_b", TransportKind::udp));
+    Reader<hil_idl::PlantState> reader(rp, "hil/plant_state", q);
+    LossyWriter lossy(121, q, 280, 300);
+    ASSERT_TRUE(reader.wait_for_matched(1, kMatchTimeout));
+    ASSERT_TRUE(lossy.wait_for_matched(kMatchTimeout));
+    for (int i = 0; i < 300; ++i) {
+      hil_idl::PlantState s;
+      s.stamp().frame_seq(static_cast<std::uint64_t>(i));
+      ASSERT_TRUE(lossy.writer()->write(&s));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool acked = lossy.writer()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)) ==
+                       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // What has arrived by now (a repaired sample is in the reader's history
+    // when the writer sees its acknowledgement).
+    std::set<std::uint64_t> got;
+    hil_idl::PlantState s;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+    while (std::chrono::steady_clock::now() < until) {
+      while (reader.take(s)) got.insert(s.stamp().frame_seq());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_EQ(lossy.dropped(), 20) << "the shim dropped what it was told to";
+    if (rig_heartbeat) {
+      EXPECT_TRUE(acked) << "not acknowledged within 2 s";
+      EXPECT_LT(waited_s, 1.5);
+      EXPECT_EQ(got.size(), 300U) << "the tail was not repaired";
+      std::cout << "[measured] 20 lost samples repaired and acknowledged in " << waited_s << " s (heartbeat 0.1 s)\n";
+    } else {
+      EXPECT_FALSE(acked) << "the 3 s default heartbeat repaired within 2 s: the test shows nothing";
+      EXPECT_EQ(got.size(), 280U);
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 //   115 Reader.CallbackHandsSamplesOver      116 Reader.TakeLatestAndInterrupt
 //   117 Participant.EntitiesDeletedInAnyOrder 118 QosDds.UdpTransportTurnsDataSharingOff
 //   119 Alloc.CyclicPathAllocatesNothingOnCallerThread 120 Alloc.WaiterAllocatesNothingOnCallerThread
+//   121 QosDds.HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget
 
 #include <gtest/gtest.h>
 

@@ -342,6 +342,7 @@ std::string qos_to_yaml(const transport::QosConfig& q) {
      << ", liveliness: " << transport::to_string(q.liveliness)
      << ", lease_duration_s: " << (q.lease_duration_s ? num(*q.lease_duration_s) : std::string("infinite"));
   if (q.data_sharing) os << ", data_sharing: " << transport::to_string(*q.data_sharing);
+  if (q.heartbeat_period_s) os << ", heartbeat_period_s: " << num(*q.heartbeat_period_s);
   os << "}";
   return os.str();
 }

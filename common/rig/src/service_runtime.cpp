@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <iostream>
 #include <set>
@@ -76,6 +77,7 @@ int ServiceRuntime::main(int argc, char** argv, const Body& body) {
     rc = 1;
   }
   try {
+    drain_writers();
     final_status();
   } catch (const std::exception& e) {
     spdlog::error("final status: {}", e.what());
@@ -377,6 +379,26 @@ void ServiceRuntime::broadcast_shutdown(const std::string& why) {
   command_.argument(why);
   command_writer_->write(command_);
   wait_acked(command_writer_->native(), 2.0);
+}
+
+void ServiceRuntime::drain_writers() {
+  // Observers (the collector, a recorder) are outside the loop and may lag
+  // behind it on a loaded machine; a sample they lost in transport is sent
+  // again only while its writer exists. So before the endpoints go, every
+  // writer waits for its readers' acknowledgements, within one budget for
+  // all (a dead reader must not hold the shutdown: the launcher's grace is 5 s
+  // and the plant has already waited up to 2 s for its SHUTDOWN to be acknowledged).
+  constexpr auto kBudget = std::chrono::seconds(2);
+  const auto deadline = std::chrono::steady_clock::now() + kBudget;
+  for (const Tracked& t : tracked_) {
+    if (t.writer == nullptr) continue;
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds::zero() || !t.writer->wait_for_acknowledgments(left)) {
+      spdlog::warn("{}: not every reader acknowledged the last samples within the {} s shutdown budget "
+                   "(a reader that died or stalls; an observer may miss them)",
+                   t.writer->topic_name(), kBudget.count());
+    }
+  }
 }
 
 void ServiceRuntime::final_status() {

@@ -34,6 +34,7 @@ transport::QosConfig default_qos(Topic t, const QosDefaults& d) {
   q.durability = Durability::volatile_;
   q.liveliness = Liveliness::automatic;
   q.lease_duration_s = d.lease_s;
+  q.heartbeat_period_s = d.heartbeat_period_s;
   switch (t) {
     case Topic::sensor_frame:
     case Topic::plant_truth:

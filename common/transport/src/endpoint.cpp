@@ -1,5 +1,6 @@
 #include "hil/transport/endpoint.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
@@ -251,6 +252,11 @@ std::int32_t WriterCore::matched_readers() const noexcept { return listener_->ma
 
 bool WriterCore::wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const {
   return listener_->match_.wait_for(count, timeout);
+}
+
+bool WriterCore::wait_for_acknowledgments(std::chrono::nanoseconds timeout) const {
+  const double s = std::max(0.0, std::chrono::duration<double>(timeout).count());
+  return writer_->wait_for_acknowledgments(to_duration(s)) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
 // ---------------------------------------------------------------- reader --

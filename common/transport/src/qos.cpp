@@ -136,6 +136,10 @@ Problems QosConfig::validate() const {
       !(std::isfinite(*lease_duration_s) && *lease_duration_s > 0.0 && *lease_duration_s < kMaxSeconds)) {
     p.push_back({"lease_duration_s", number_text(*lease_duration_s), "must be > 0 s and finite (or infinite)"});
   }
+  if (heartbeat_period_s &&
+      !(std::isfinite(*heartbeat_period_s) && *heartbeat_period_s >= 1e-3 && *heartbeat_period_s < kMaxSeconds)) {
+    p.push_back({"heartbeat_period_s", number_text(*heartbeat_period_s), "must be >= 0.001 s and finite (or default)"});
+  }
   if (liveliness != Liveliness::automatic && !lease_duration_s) {
     p.push_back({"lease_duration_s", "infinite",
                  "a manual liveliness (" + std::string(to_string(liveliness)) + ") needs a finite lease"});
@@ -152,7 +156,7 @@ QosConfig QosConfig::parse(const YAML::Node& node, Problems& problems, const std
   }
   detail::check_unknown_keys(node,
                              {"reliability", "history", "depth", "durability", "deadline_s", "liveliness",
-                              "lease_duration_s", "data_sharing"},
+                              "lease_duration_s", "data_sharing", "heartbeat_period_s"},
                              key_prefix, problems);
   const auto& k = key_prefix;
   if (const auto n = node["reliability"]) detail::read_enum(n, k + "reliability", kReliability, q.reliability, problems);
@@ -172,6 +176,9 @@ QosConfig QosConfig::parse(const YAML::Node& node, Problems& problems, const std
   if (const auto n = node["data_sharing"]) {
     DataSharing d = DataSharing::automatic;
     if (detail::read_enum(n, k + "data_sharing", kDataSharing, d, problems)) q.data_sharing = d;
+  }
+  if (const auto n = node["heartbeat_period_s"]) {
+    detail::read_optional_double(n, k + "heartbeat_period_s", "default", q.heartbeat_period_s, problems);
   }
 
   // Value checks, but not twice for a key already reported (depth's range).
@@ -202,6 +209,7 @@ QosConfig QosConfig::from_yaml_string(const std::string& yaml, const std::string
 
 dds::DataWriterQos to_writer_qos(const QosConfig& qos, dds::DataWriterQos base) {
   apply_common(qos, base);
+  if (qos.heartbeat_period_s) base.reliable_writer_qos().times.heartbeatPeriod = to_duration(qos.heartbeat_period_s);
   return base;
 }
 

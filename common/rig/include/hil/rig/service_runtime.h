@@ -188,6 +188,8 @@ class ServiceRuntime {
   void publish_status();
   void publish_health(std::int64_t now_ns);
   hil_idl::ProcessState effective_state() const noexcept;
+  /// Every writer's samples acknowledged by its readers before exit (bounded).
+  void drain_writers();
   void final_status();
 
   Role role_;

@@ -38,6 +38,11 @@
 ///  - rig_status: RELIABLE, KEEP_LAST 16, TRANSIENT_LOCAL (the plant and a
 ///    late monitor see every process's last state).
 ///  - health: RELIABLE, KEEP_LAST 16, VOLATILE.
+///  - every topic: writers heartbeat every 0.1 s (Fast DDS's default is
+///    3 s), so a sample a reader lost in transport on a loaded machine is
+///    asked for and sent again within a tenth of a second, and the
+///    acknowledgements a process waits for before it exits (ServiceRuntime)
+///    come within its shutdown budget.
 
 #include <array>
 #include <cstddef>
@@ -115,6 +120,7 @@ struct QosDefaults {
   double deadline_periods = 5.0;  ///< real-time deadline in periods
   double lease_s = 2.0;           ///< liveliness lease of every topic
   std::int32_t depth = 8;         ///< KEEP_LAST depth of the data topics
+  double heartbeat_period_s = 0.1;  ///< reliable writers' heartbeat (every topic)
 };
 
 /// The documented default QoS of a topic (see the file comment).

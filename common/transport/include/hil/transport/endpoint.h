@@ -55,6 +55,9 @@ class WriterCore {
   std::int32_t matched_readers() const noexcept;
   /// Blocks until at least `count` readers are matched or `timeout` passes.
   bool wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  /// Blocks until every matched reliable reader has acknowledged every sample
+  /// written, or `timeout` passes (false). Immediate for best-effort writers.
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) const;
 
   const std::string& topic_name() const noexcept { return topic_name_; }
   const std::string& type_name() const noexcept { return type_name_; }

@@ -65,6 +65,11 @@ struct QosConfig {
   Liveliness liveliness = Liveliness::automatic;
   std::optional<double> lease_duration_s;    ///< liveliness lease [s]; nullopt: infinite
   std::optional<DataSharing> data_sharing;   ///< nullopt: keep the base QoS's (Fast DDS default: auto)
+  /// A reliable writer's heartbeat period [s]: how soon a reader that lost a
+  /// sample in transport (a full socket buffer or shared-memory port on a
+  /// loaded machine) learns of it and asks for it again. Writers only;
+  /// nullopt: keep the base QoS's (Fast DDS default 3 s).
+  std::optional<double> heartbeat_period_s;
 
   /// Every problem of the values (not the YAML spelling), keys relative to
   /// the QoS node ("depth", "deadline_s", ...).
@@ -88,7 +93,7 @@ struct QosConfig {
 
 /// `base` with every policy of `qos` applied (reliability, history,
 /// durability, deadline, liveliness with announcement period = lease / 3,
-/// data sharing if set). Policies QosConfig does not cover keep `base`'s value, so
+/// data sharing and, for writers, the heartbeat period if set). Policies QosConfig does not cover keep `base`'s value, so
 /// an XML default profile can tune them. Does not validate.
 eprosima::fastdds::dds::DataWriterQos to_writer_qos(const QosConfig& qos,
                                                     eprosima::fastdds::dds::DataWriterQos base);
