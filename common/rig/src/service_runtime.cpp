@@ -1,6 +1,5 @@
 #include "hil/rig/service_runtime.h"
 
-#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -25,11 +24,6 @@ void copy_detail(char (&dst)[256], const char* src) noexcept {
 
 const char* state_name(hil_idl::ProcessState s) noexcept {
   return transport::to_string(s).data();  // the transport's names are string literals
-}
-
-void wait_acked(eprosima::fastdds::dds::DataWriter* w, double seconds) {
-  if (w == nullptr) return;
-  (void)w->wait_for_acknowledgments(transport::to_duration(seconds));
 }
 
 }  // namespace
@@ -378,7 +372,7 @@ void ServiceRuntime::broadcast_shutdown(const std::string& why) {
   command_.target("");
   command_.argument(why);
   command_writer_->write(command_);
-  wait_acked(command_writer_->native(), 2.0);
+  (void)command_writer_->core().wait_for_acknowledgments(std::chrono::seconds(2));
 }
 
 void ServiceRuntime::drain_writers() {
@@ -406,7 +400,7 @@ void ServiceRuntime::final_status() {
   const std::string why = stop_reason();
   set_state(hil_idl::PROCESS_STOPPED, why.empty() ? detail_ : why.c_str());
   publish_status();
-  wait_acked(status_writer_->native(), 0.5);
+  (void)status_writer_->core().wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 
 }  // namespace hil::rig
