@@ -110,12 +110,13 @@ namespace {
 
 /// One advance's sub-steps on locals, so the compiler need not assume the
 /// state's stores alias the coefficients. Inlined into each instruction-set
-/// variant below.
-template <class Layout>
+/// variant below. kChunk (the road buffers' length) is a template argument so
+/// k % kChunk stays a mask, not a division per sub-step.
+template <class Layout, int kChunk>
 [[gnu::always_inline]] inline void run_substeps(const PlantCoefficients& c, const road::Road& road,
                                                 const road::SubstepGrid& grid, double i_sv, detail::PlantScalars& x_io,
                                                 double& x_v_io, road::RoadPoint& r0_io, road::RoadPoint* mid,
-                                                road::RoadPoint* end, int chunk) {
+                                                road::RoadPoint* end) {
   const detail::SubstepLength len(grid.h_s);
   detail::PlantScalars x = x_io;
   double x_v = x_v_io;
@@ -123,8 +124,8 @@ template <class Layout>
   // The road for a chunk of sub-steps in one call (times from the grid, never
   // accumulated, so lockstep and sim agree bit for bit).
   for (int k = 0; k < grid.n; ++k) {
-    const int j = k % chunk;
-    if (j == 0) road.sample_substeps(grid, k, std::min(chunk, grid.n - k), mid, end);
+    const int j = k % kChunk;
+    if (j == 0) road.sample_substeps(grid, k, std::min(kChunk, grid.n - k), mid, end);
     detail::rk4_substep<Layout>(c, x, x_v, i_sv, r0, mid[j], end[j], len);
     detail::project_onto_limits<Layout>(c, x, x_v);
     r0 = end[j];
@@ -135,12 +136,12 @@ template <class Layout>
 }
 
 /// The loop as compiled for the baseline x86-64 (SSE2)...
-template <class Layout>
+template <class Layout, int kChunk>
 [[gnu::noinline]] void run_substeps_baseline(const PlantCoefficients& c, const road::Road& road,
                                              const road::SubstepGrid& grid, double i_sv, detail::PlantScalars& x,
                                              double& x_v, road::RoadPoint& r0, road::RoadPoint* mid,
-                                             road::RoadPoint* end, int chunk) {
-  run_substeps<Layout>(c, road, grid, i_sv, x, x_v, r0, mid, end, chunk);
+                                             road::RoadPoint* end) {
+  run_substeps<Layout, kChunk>(c, road, grid, i_sv, x, x_v, r0, mid, end);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -151,12 +152,12 @@ template <class Layout>
 /// without FMA (nothing is contracted) and without vectorising
 /// (-fno-tree-vectorize on this file): the same IEEE operations in the same
 /// order, so the same bits (tested).
-template <class Layout>
+template <class Layout, int kChunk>
 [[gnu::target("avx"), gnu::noinline]] void run_substeps_avx(const PlantCoefficients& c, const road::Road& road,
                                                             const road::SubstepGrid& grid, double i_sv,
                                                             detail::PlantScalars& x, double& x_v, road::RoadPoint& r0,
-                                                            road::RoadPoint* mid, road::RoadPoint* end, int chunk) {
-  run_substeps<Layout>(c, road, grid, i_sv, x, x_v, r0, mid, end, chunk);
+                                                            road::RoadPoint* mid, road::RoadPoint* end) {
+  run_substeps<Layout, kChunk>(c, road, grid, i_sv, x, x_v, r0, mid, end);
 }
 #endif
 
@@ -197,13 +198,13 @@ void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
   detail::PlantScalars x = detail::PlantScalars::from(x_);
 #if defined(__x86_64__) && defined(__GNUC__)
   if (isa_ == IntegratorIsa::avx) {
-    run_substeps_avx<Layout>(coeff_, *road_, grid, i_sv, x, x_v_, road_now_, road_mid_.data(), road_end_.data(),
-                             kRoadChunk);
+    run_substeps_avx<Layout, kRoadChunk>(coeff_, *road_, grid, i_sv, x, x_v_, road_now_, road_mid_.data(),
+                                         road_end_.data());
   } else
 #endif
   {
-    run_substeps_baseline<Layout>(coeff_, *road_, grid, i_sv, x, x_v_, road_now_, road_mid_.data(), road_end_.data(),
-                                  kRoadChunk);
+    run_substeps_baseline<Layout, kRoadChunk>(coeff_, *road_, grid, i_sv, x, x_v_, road_now_, road_mid_.data(),
+                                              road_end_.data());
   }
   x_ = x.to_vector();
   t_s_ = t_end_s;
