@@ -236,7 +236,11 @@ int main(int argc, char** argv) {
                                  "--benchmark_display_aggregates_only=true"});
       }
       if (!google_filter.empty()) args.push_back("--benchmark_filter=" + google_filter);
-      if (google_min_time_s > 0.0) args.push_back("--benchmark_min_time=" + std::to_string(google_min_time_s));
+      if (google_min_time_s > 0.0) {
+        std::ostringstream min_time;  // not std::to_string: its fixed 6 decimals turn 1e-7 into 0
+        min_time << google_min_time_s;
+        args.push_back("--benchmark_min_time=" + min_time.str());
+      }
       const int rc = run(args, work / (n + ".log"), true);
       const auto j = read_json(js);
       if (rc == 0 && !j && !google_filter.empty() &&
