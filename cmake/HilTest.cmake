@@ -15,12 +15,21 @@ function(hil_add_gtest)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  # A ;-list would be split into separate PROPERTIES arguments (only the first
-  # label would stick): escape it so LABELS receives the whole list.
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60)
+  # LABELS and RUN_SERIAL are set by a script of our own that CTest includes
+  # after the discovered tests, not through gtest_discover_tests(PROPERTIES):
+  # CMake 3.25 re-splits those on every ';', escaped or not, so
+  # LABELS "integration;dds" RUN_SERIAL TRUE became LABELS integration and
+  # RUN_SERIAL was silently lost (two real-time rig tests then ran side by
+  # side on two cores and missed their leases in CI).
   set(_serial FALSE)
   if(T_SERIAL)
     set(_serial TRUE)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${_labels}" RUN_SERIAL ${_serial} DISCOVERY_TIMEOUT 60)
+  set(_props "${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_properties.cmake")
+  file(WRITE "${_props}"
+       "foreach(_t IN LISTS ${T_NAME}_TESTS)\n"
+       "  set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${T_LABELS}\" RUN_SERIAL ${_serial})\n"
+       "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_props}")
 endfunction()

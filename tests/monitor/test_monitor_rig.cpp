@@ -4,8 +4,10 @@
 //    on exactly the topic it writes (hil/valve_command: offered by it,
 //    requested by its readers) and as a higher loop latency than a healthy
 //    run; --fail-on exits 1 there and 0 on the healthy run;
-//  - a SIGKILLed controller shows as liveliness lost within its lease, and
-//    --fail-on liveliness_lost>0 exits 1;
+//  - a process stopped (SIGSTOP) past its lease shows lost, then alive once
+//    it runs again, and the monitor's log tells the writer stalled;
+//  - a SIGKILLed controller shows as liveliness lost within its lease, no
+//    other writer does, and --fail-on liveliness_lost>0 exits 1;
 //  - a monitor given only --domain discovers every process and topic.
 // Every snapshot is checked against the schema. Children are always killed
 // and what a SIGKILLed one leaves in /dev/shm is removed (and checked).
@@ -229,6 +231,16 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     EXPECT_EQ((*topic(bd[0], "force_demand"))["writers"][0]["process"], "force_controller");
     EXPECT_EQ((*topic(bd[0], "valve_command"))["writers"][0]["process"], "valve_controller");
 
+    // A process stopped for longer than its lease (SIGSTOP, 1.6 s against
+    // 1 s) is lost while it is stopped and alive again once it runs, and the
+    // monitor's log says that its writes stalled, not the path to it.
+    const std::int64_t stop_ns = wall_ns();
+    rig.child("tuner").signal(SIGSTOP);
+    std::this_thread::sleep_for(1600ms);
+    const std::int64_t cont_ns = wall_ns();
+    rig.child("tuner").signal(SIGCONT);
+    std::this_thread::sleep_for(1000ms);
+
     rig.note_shm();
     const std::int64_t kill_ns = wall_ns();
     rig.child("force_controller").signal(SIGKILL);
@@ -269,7 +281,53 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     ASSERT_NE(fc, nullptr);
     EXPECT_EQ((*fc)["liveliness"], "lost");
     EXPECT_EQ((*process(*lost, "plant"))["liveliness"], "alive");
-    EXPECT_EQ((*topic(*lost, "sensor_frame"))["liveliness_lost"].get<int>(), 0) << "the plant stayed alive";
+    // The kill made no other writer lost. Counted from the last snapshot
+    // before it, not from zero: on a 2-core machine shared with parallel
+    // tests a process is now and then starved past a 1 s lease, and the
+    // monitor rightly counts that (seen once in CI: sensor_frame lost once,
+    // the plant alive again by the kill).
+    const Json* before = nullptr;
+    bool tuner_lost_while_stopped = false;
+    for (const auto& snap : snaps) {
+      const auto at = snap["time_ns"].get<std::int64_t>();
+      if (at < kill_ns) before = &snap;
+      const Json* tu = process(snap, "tuner");
+      if (at > stop_ns && at < cont_ns + 200'000'000 && tu != nullptr && (*tu)["liveliness"] == "lost") {
+        tuner_lost_while_stopped = true;
+      }
+    }
+    ASSERT_NE(before, nullptr) << "no snapshot before the kill";
+    EXPECT_TRUE(tuner_lost_while_stopped) << "no snapshot shows the stopped tuner lost";
+    EXPECT_EQ((*process(*before, "tuner"))["liveliness"], "alive") << "the tuner runs again";
+    EXPECT_NE(mon.err().find("tuner: no Health for"), std::string::npos) << mon.err();
+    {
+      // "tuner: Health again after A s at the monitor, W s between their writes"
+      const std::string& err = mon.err();
+      const auto at = err.find("tuner: Health again after ");
+      ASSERT_NE(at, std::string::npos) << err;
+      double rx_gap_s = 0.0;
+      double write_gap_s = 0.0;
+      ASSERT_EQ(std::sscanf(err.c_str() + at, "tuner: Health again after %lf s at the monitor, %lf s between", &rx_gap_s,
+                            &write_gap_s),
+                2)
+          << err.substr(at, 120);
+      std::cout << "[measured] stopped tuner: Health " << rx_gap_s << " s apart at the monitor, written " << write_gap_s
+                << " s apart\n";
+      EXPECT_GE(write_gap_s, 1.5) << "the writer stalled: its stamps are as far apart as the stop";
+      EXPECT_GE(rx_gap_s, 1.5);
+    }
+    for (const auto& k : kDataTopics) {
+      if (k == "force_demand") continue;
+      const Json* tb = topic(*before, k);
+      const Json* tl = topic(*lost, k);
+      ASSERT_NE(tb, nullptr) << k;
+      ASSERT_NE(tl, nullptr) << k;
+      const int lost_before = (*tb)["liveliness_lost"].get<int>();
+      if (lost_before > 0) std::cout << "[measured] " << k << ": liveliness lost " << lost_before << "x before the kill\n";
+      EXPECT_EQ((*tl)["liveliness_lost"].get<int>(), lost_before) << k << ": its writer was not the one killed";
+      ASSERT_EQ((*tl)["writers"].size(), 1U) << k;
+      EXPECT_EQ((*tl)["writers"][0]["liveliness"], "alive") << k;
+    }
 
     rig.stop();
     EXPECT_TRUE(rig.leftovers().empty()) << "a SIGKILLed process's files must be swept";

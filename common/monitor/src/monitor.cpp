@@ -180,6 +180,7 @@ struct ProcessInfo {
   std::uint64_t base_rejected = 0;
   std::uint64_t base_liveliness = 0;
   std::int64_t health_rx_ns = 0;
+  std::int64_t health_src_ns = 0;   // the writer's stamp of the newest Health
   std::uint64_t prev_cycles = 0;
   std::int64_t prev_health_rx_ns = 0;
   std::optional<double> cycle_rate_hz;
@@ -435,9 +436,17 @@ void Monitor::Impl::add_reader() {
           p.cycle_rate_hz = static_cast<double>(s.cycle_count() - p.health.cycle_count()) / dt;
         }
       }
+      if (p.have_health && p.heartbeat_lost) {
+        // Which side stalled: the writer (its stamps far apart too) or the
+        // path to the monitor (stamps a status period apart, arrivals not).
+        spdlog::warn("{}: Health again after {:.3f} s at the monitor, {:.3f} s between their writes",
+                     s.process().to_string(), static_cast<double>(m.reception_timestamp_ns - p.health_rx_ns) * 1e-9,
+                     static_cast<double>(m.source_timestamp_ns - p.health_src_ns) * 1e-9);
+      }
       p.health = s;
       p.have_health = true;
       p.health_rx_ns = m.reception_timestamp_ns;
+      p.health_src_ns = m.source_timestamp_ns;
       std::memcpy(p.prefix.data(), m.writer_guid.data(), 12);
     } else if constexpr (t == rig::Topic::rig_status) {
       auto& p = processes[s.process().to_string()];
@@ -660,6 +669,8 @@ void Monitor::Impl::sample_liveliness() {
     const bool removed = part != participants.end() && part->second.status == "removed";
     const bool late = now - p.health_rx_ns > lease_ns;
     if (late && !removed && !p.heartbeat_lost) {
+      spdlog::warn("{}: no Health for {:.3f} s (lease {:.3f} s): liveliness lost", name,
+                   static_cast<double>(now - p.health_rx_ns) * 1e-9, lease_s);
       p.heartbeat_lost = true;
       p.lost_at_ns = now;
       ++p.lost_events;
