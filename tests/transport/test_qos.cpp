@@ -16,10 +16,12 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/messages/CDRMessage.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "test_util.h"
@@ -245,21 +247,36 @@ heartbeat_period_s: 0.05
   }
 }
 
-/// A writer whose transport loses the first sending of samples
-/// [drop_from, drop_to) (a full socket buffer at a starved reader, as on a
-/// loaded machine), as raw Fast DDS over the test shim transport on
-/// 127.0.0.1, with the QoS `q` applied by to_writer_qos.
+/// A writer whose transport loses the first sending of its samples with
+/// sequence numbers [first_sn, last_sn] (a full socket buffer at a starved
+/// reader, as on a loaded machine), as raw Fast DDS over the test shim
+/// transport on 127.0.0.1, with the QoS `q` applied by to_writer_qos.
+/// Picked by the DATA submessage's writer id and sequence number, not by
+/// counting messages: a loaded machine interleaves other DATA (builtin
+/// writers) and repairs among them, which moved a count-based window off the
+/// tail (seen with a CPU hog beside the suite).
 class LossyWriter {
  public:
-  LossyWriter(std::uint32_t domain, const QosConfig& q, int drop_from, int drop_to) {
+  LossyWriter(std::uint32_t domain, const QosConfig& q, std::int64_t first_sn, std::int64_t last_sn) {
     auto shim = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
     shim->interfaceWhiteList = {"127.0.0.1"};
     shim->maxInitialPeersRange = 100;
-    shim->drop_data_messages_filter_ = [this, drop_from, drop_to](eprosima::fastrtps::rtps::CDRMessage_t&) {
-      const int n = data_messages_.fetch_add(1);
-      const bool drop = n >= drop_from && n < drop_to;
-      if (drop) dropped_.fetch_add(1);
-      return drop;
+    // The shim calls this with msg.pos at the DATA submessage's body:
+    // extraFlags, octetsToInlineQos, readerId, writerId, writerSN.
+    shim->drop_data_messages_filter_ = [this, first_sn, last_sn](eprosima::fastrtps::rtps::CDRMessage_t& msg) {
+      namespace rtps = eprosima::fastrtps::rtps;
+      const std::uint32_t body = msg.pos;
+      rtps::EntityId_t writer_id;
+      rtps::SequenceNumber_t sn;
+      msg.pos += 8;
+      const bool ok = rtps::CDRMessage::readEntityId(&msg, &writer_id) && rtps::CDRMessage::readSequenceNumber(&msg, &sn);
+      msg.pos = body;
+      const bool user_writer = (writer_id.value[3] & 0xC0) == 0;  // entityKind: not builtin, not vendor
+      const std::int64_t n = static_cast<std::int64_t>(sn.to64long());
+      if (!ok || !user_writer || n < first_sn || n > last_sn) return false;
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!dropped_sns_.insert(n).second) return false;  // its repair goes through
+      return true;
     };
     dds::DomainParticipantQos pq;
     pq.name("lossy_writer");
@@ -284,7 +301,10 @@ class LossyWriter {
   LossyWriter(const LossyWriter&) = delete;
   LossyWriter& operator=(const LossyWriter&) = delete;
   dds::DataWriter* writer() const { return writer_; }
-  int dropped() const { return dropped_.load(); }
+  int dropped() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return static_cast<int>(dropped_sns_.size());
+  }
   bool wait_for_matched(std::chrono::nanoseconds timeout) const {
     const auto until = std::chrono::steady_clock::now() + timeout;
     dds::PublicationMatchedStatus st;
@@ -299,8 +319,8 @@ class LossyWriter {
   }
 
  private:
-  std::atomic<int> data_messages_{0};
-  std::atomic<int> dropped_{0};
+  mutable std::mutex mu_;
+  std::set<std::int64_t> dropped_sns_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::TypeSupport type_;
   dds::Topic* topic_ = nullptr;
@@ -313,19 +333,27 @@ TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget
   // later tells the reader of the gap but the writer's heartbeat. With the
   // rig's 0.1 s heartbeat the writer's wait for acknowledgements (what a
   // rig process does before it exits, ServiceRuntime) ends well inside its
-  // 2 s budget and the reader has every sample; with Fast DDS's default 3 s
-  // period it cannot (the first periodic heartbeat comes after the budget).
+  // 2 s budget and the reader has every sample, even where a starved
+  // reader's socket loses more. The control has a heartbeat far longer than
+  // the budget (10 s; Fast DDS's default is 3 s, QosDds.AppliedToWriterAndReader
+  // checks it stays when unset): the tail stays lost and unacknowledged, so
+  // it is the heartbeat that repairs it.
   for (const bool rig_heartbeat : {true, false}) {
     QosConfig q;
     q.reliability = Reliability::reliable;
     q.depth = 1000;
     q.data_sharing = DataSharing::off;
-    if (rig_heartbeat) q.heartbeat_period_s = 0.1;
+    q.heartbeat_period_s = rig_heartbeat ? 0.1 : 10.0;
     Participant rp(loopback(121, rig_heartbeat ? "lossy_reader_a" : "lossy_reader_b", TransportKind::udp));
     Reader<hil_idl::PlantState> reader(rp, "hil/plant_state", q);
-    LossyWriter lossy(121, q, 280, 300);
+    LossyWriter lossy(121, q, 281, 300);  // sequence numbers start at 1: samples 280..299
     ASSERT_TRUE(reader.wait_for_matched(1, kMatchTimeout));
     ASSERT_TRUE(lossy.wait_for_matched(kMatchTimeout));
+    // The match's own exchange (the writer's initial heartbeat 12 ms after
+    // it, the reader's preemptive ACKNACK and its answer) over before the
+    // samples go: on a starved machine it came after them and repaired the
+    // control's tail.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     for (int i = 0; i < 300; ++i) {
       hil_idl::PlantState s;
       s.stamp().frame_seq(static_cast<std::uint64_t>(i));
@@ -351,8 +379,10 @@ TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget
       EXPECT_EQ(got.size(), 300U) << "the tail was not repaired";
       std::cout << "[measured] 20 lost samples repaired and acknowledged in " << waited_s << " s (heartbeat 0.1 s)\n";
     } else {
-      EXPECT_FALSE(acked) << "the 3 s default heartbeat repaired within 2 s: the test shows nothing";
-      EXPECT_EQ(got.size(), 280U);
+      EXPECT_FALSE(acked) << "a 10 s heartbeat repaired within 2 s: the test shows nothing";
+      EXPECT_LE(got.size(), 280U);
+      EXPECT_TRUE(std::none_of(got.begin(), got.end(), [](std::uint64_t seq) { return seq >= 280; }))
+          << "part of the tail arrived without a heartbeat";
     }
   }
 }
