@@ -301,9 +301,10 @@ TEST(MonitorRig, SigkilledProcessShowsLivelinessLost) {
     EXPECT_EQ((*process(*before, "tuner"))["liveliness"], "alive") << "the tuner runs again";
     EXPECT_NE(mon.err().find("tuner: no Health for"), std::string::npos) << mon.err();
     {
-      // "tuner: Health again after A s at the monitor, W s between their writes"
+      // "tuner: Health again after A s at the monitor, W s between their writes",
+      // the last such line: the one after SIGCONT.
       const std::string& err = mon.err();
-      const auto at = err.find("tuner: Health again after ");
+      const auto at = err.rfind("tuner: Health again after ");
       ASSERT_NE(at, std::string::npos) << err;
       double rx_gap_s = 0.0;
       double write_gap_s = 0.0;
