@@ -215,6 +215,8 @@ struct Monitor::Impl : public dds::DomainParticipantListener {
   template <rig::Topic t>
   void add_reader();
   transport::QosConfig reader_qos(rig::Topic t) const;
+  /// The lease a process's Health must keep (the rig's timing.lease_s, else --lease).
+  double lease_s() const;
   void on_sample(std::size_t idx, const transport::SampleMeta& m, std::uint64_t frame_seq);
   void join_frame(std::uint64_t seq, std::int64_t src_ns);
   void join_command(std::uint64_t seq, std::int64_t src_ns, std::int64_t rx_ns);
@@ -376,6 +378,8 @@ Monitor::Impl::~Impl() {
   participant.reset();
 }
 
+double Monitor::Impl::lease_s() const { return opt.rig ? opt.rig->timing.lease_s : opt.lease_s; }
+
 transport::QosConfig Monitor::Impl::reader_qos(rig::Topic t) const {
   transport::QosConfig q = opt.rig ? opt.rig->qos_of(t) : transport::QosConfig{};
   if (!opt.rig) q.lease_duration_s = opt.lease_s;
@@ -436,11 +440,14 @@ void Monitor::Impl::add_reader() {
           p.cycle_rate_hz = static_cast<double>(s.cycle_count() - p.health.cycle_count()) / dt;
         }
       }
-      if (p.have_health && p.heartbeat_lost) {
-        // Which side stalled: the writer (its stamps far apart too) or the
-        // path to the monitor (stamps a status period apart, arrivals not).
+      const double rx_gap_s = static_cast<double>(m.reception_timestamp_ns - p.health_rx_ns) * 1e-9;
+      if (p.have_health && p.heartbeat_lost && rx_gap_s > lease_s()) {
+        // The first Health after the gap (not a second one before the
+        // sampler clears the flag). Which side stalled: the writer (its
+        // stamps as far apart) or the path to the monitor (stamps a status
+        // period apart, arrivals not).
         spdlog::warn("{}: Health again after {:.3f} s at the monitor, {:.3f} s between their writes",
-                     s.process().to_string(), static_cast<double>(m.reception_timestamp_ns - p.health_rx_ns) * 1e-9,
+                     s.process().to_string(), rx_gap_s,
                      static_cast<double>(m.source_timestamp_ns - p.health_src_ns) * 1e-9);
       }
       p.health = s;
@@ -661,7 +668,7 @@ void Monitor::Impl::sample_liveliness() {
   // lost, for the process and every writer of its participant. A process
   // that leaves cleanly (participant removed) is "gone", not lost.
   std::lock_guard<std::mutex> l(mu);
-  const double lease_s = opt.rig ? opt.rig->timing.lease_s : opt.lease_s;
+  const double lease_s = this->lease_s();
   const auto lease_ns = static_cast<std::int64_t>(lease_s * 1e9);
   for (auto& [name, p] : processes) {
     if (!p.have_health) continue;
