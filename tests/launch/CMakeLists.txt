@@ -1,10 +1,16 @@
 # hil launch, the bridge + DAQ stand-in, the deploy/ rig layouts and hil bench,
 # end to end (each test runs the built binaries as separate processes; DDS
 # domains 200..232, see launch_util.h), and the DAQ protocol (unit).
+# hil bench runs the raw ring and the rig at SCHED_FIFO (as root, as in CI),
+# the ring back to back as fast as it goes in one phase, and its figures mean
+# nothing beside other tests. It runs alone. (Beside it, in a suite run here,
+# Launch.MonitorSummaryIsWrittenBesideTheRun's collector lost 34 of 7000 rows;
+# starvation by those threads is the likely cause, not reproduced on demand.)
 hil_add_gtest(NAME test_launch
   SOURCES test_launch.cpp test_bridge.cpp
   LIBS hil_transport nlohmann_json::nlohmann_json
-  LABELS "integration;dds")
+  LABELS "integration;dds"
+  SERIAL_MATCHING "^Bench[.]QuickRun")
 target_compile_definitions(test_launch PRIVATE HIL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 # The binaries the tests run, those this tree builds (checked once every
 # directory is configured: bench/ comes after tests/).
