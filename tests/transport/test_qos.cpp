@@ -19,7 +19,6 @@
 #include <fastdds/rtps/messages/CDRMessage.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
-#include <atomic>
 #include <memory>
 #include <mutex>
 #include <thread>

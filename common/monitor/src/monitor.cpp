@@ -181,8 +181,6 @@ struct ProcessInfo {
   std::uint64_t base_liveliness = 0;
   std::int64_t health_rx_ns = 0;
   std::int64_t health_src_ns = 0;   // the writer's stamp of the newest Health
-  std::uint64_t prev_cycles = 0;
-  std::int64_t prev_health_rx_ns = 0;
   std::optional<double> cycle_rate_hz;
   bool have_status = false;
   hil_idl::RigStatus status;
@@ -668,8 +666,8 @@ void Monitor::Impl::sample_liveliness() {
   // lost, for the process and every writer of its participant. A process
   // that leaves cleanly (participant removed) is "gone", not lost.
   std::lock_guard<std::mutex> l(mu);
-  const double lease_s = this->lease_s();
-  const auto lease_ns = static_cast<std::int64_t>(lease_s * 1e9);
+  const double lease = lease_s();
+  const auto lease_ns = static_cast<std::int64_t>(lease * 1e9);
   for (auto& [name, p] : processes) {
     if (!p.have_health) continue;
     const auto part = participants.find(p.prefix);
@@ -677,7 +675,7 @@ void Monitor::Impl::sample_liveliness() {
     const bool late = now - p.health_rx_ns > lease_ns;
     if (late && !removed && !p.heartbeat_lost) {
       spdlog::warn("{}: no Health for {:.3f} s (lease {:.3f} s): liveliness lost", name,
-                   static_cast<double>(now - p.health_rx_ns) * 1e-9, lease_s);
+                   static_cast<double>(now - p.health_rx_ns) * 1e-9, lease);
       p.heartbeat_lost = true;
       p.lost_at_ns = now;
       ++p.lost_events;
