@@ -10,4 +10,7 @@ target_link_libraries(hil_model PUBLIC hil_core hil_road Eigen3::Eigen)
 # pairs of states into one register and unpacks them again on the serial chain
 # (passive 3.65 -> 3.10 ms per simulated 7 s without it, side by side), and
 # sqrt need not set errno (nothing reads it). Neither changes a result.
-set_source_files_properties(src/quarter_car_plant.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-math-errno")
+# No contraction: the loop's AVX-512 compilation may use FMA, which would round
+# mul+add once instead of twice and give other bits than the baseline loop.
+set_source_files_properties(src/quarter_car_plant.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-tree-vectorize;-fno-math-errno;-ffp-contract=off")

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "hil/model/quarter_car_plant.h"
@@ -391,13 +393,17 @@ TEST(QuarterCarPlant, SpoolLeavesAnEndStopTowardsTheCommandAndStaysForACommandBe
   }
 }
 
-TEST(QuarterCarPlant, AvxInnerLoopGivesTheBaselineBitsInEveryLayout) {
-  // The two compilations of the integrator's loop (IntegratorIsa) must be the
-  // same arithmetic: every state, bit for bit, at every step, for each layout
-  // (actuator, road filter, held mechanics, play) on a rough road under a
-  // command that hits both end stops.
-  if (!integrator_isa_supported(IntegratorIsa::avx)) {
-    GTEST_SKIP() << "this CPU has no AVX: only the baseline loop can run here";
+class IntegratorIsaBits : public ::testing::TestWithParam<IntegratorIsa> {};
+
+TEST_P(IntegratorIsaBits, InnerLoopGivesTheBaselineBitsInEveryLayout) {
+  // Every compilation of the integrator's loop (IntegratorIsa) must be the
+  // same arithmetic as the baseline's: every state, bit for bit, at every
+  // step, for each layout (actuator, road filter, held mechanics, play) on a
+  // rough road under a command that hits both end stops. An FMA-contracted
+  // build fails here.
+  const IntegratorIsa isa = GetParam();
+  if (!integrator_isa_supported(isa)) {
+    GTEST_SKIP() << "this CPU has no " << to_string(isa) << ": that loop cannot run here";
   }
   RoughRoad road;
   int compared = 0;
@@ -412,24 +418,25 @@ TEST(QuarterCarPlant, AvxInnerLoopGivesTheBaselineBitsInEveryLayout) {
           params.hold_mechanics = hold;
           params.actuator.backlash_enabled = backlash;
           QuarterCarPlant baseline(params, road);
-          QuarterCarPlant avx(params, road);
+          QuarterCarPlant other(params, road);
           baseline.set_integrator_isa(IntegratorIsa::baseline);
-          avx.set_integrator_isa(IntegratorIsa::avx);
+          other.set_integrator_isa(isa);
           ASSERT_EQ(baseline.integrator_isa(), IntegratorIsa::baseline);
-          ASSERT_EQ(avx.integrator_isa(), IntegratorIsa::avx);
+          ASSERT_EQ(other.integrator_isa(), isa);
           std::mt19937_64 rng(7);
           std::uniform_real_distribution<double> cmd(-3e-3, 3e-3);  // beyond the stroke on purpose
           double i_sv = 0.0;
           for (int k = 0; k < 2000; ++k) {
             if (k % 5 == 0) i_sv = cmd(rng);
             baseline.advance(i_sv, 1e-3);
-            avx.advance(i_sv, 1e-3);
+            other.advance(i_sv, 1e-3);
             for (int i = 0; i < 8; ++i) {
-              ASSERT_EQ(std::bit_cast<std::uint64_t>(avx.state()[i]), std::bit_cast<std::uint64_t>(baseline.state()[i]))
+              ASSERT_EQ(std::bit_cast<std::uint64_t>(other.state()[i]),
+                        std::bit_cast<std::uint64_t>(baseline.state()[i]))
                   << "state " << i << " step " << k << " actuator " << actuator << " filter " << filter << " hold "
                   << hold << " backlash " << backlash;
             }
-            ASSERT_EQ(std::bit_cast<std::uint64_t>(avx.x_v_m()), std::bit_cast<std::uint64_t>(baseline.x_v_m()));
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(other.x_v_m()), std::bit_cast<std::uint64_t>(baseline.x_v_m()));
             largest_force_fraction =
                 std::max(largest_force_fraction, std::abs(baseline.state()[kFa]) / params.actuator.force_limit_n());
             ++compared;
@@ -440,8 +447,38 @@ TEST(QuarterCarPlant, AvxInnerLoopGivesTheBaselineBitsInEveryLayout) {
   }
   EXPECT_EQ(compared, 16 * 2000);
   EXPECT_GT(largest_force_fraction, 0.99);  // the comparison reached the relief limit's neighbourhood
-  EXPECT_EQ(best_integrator_isa(), IntegratorIsa::avx);
-  EXPECT_EQ(QuarterCarPlant(PlantParams{}, road).integrator_isa(), IntegratorIsa::avx);
+}
+
+INSTANTIATE_TEST_SUITE_P(QuarterCarPlant, IntegratorIsaBits,
+                         ::testing::Values(IntegratorIsa::avx, IntegratorIsa::avx512),
+                         [](const ::testing::TestParamInfo<IntegratorIsa>& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
+
+TEST(QuarterCarPlant, PlantRunsTheWidestInstructionSetTheCpuHas) {
+  // avx512 over avx over baseline, as the CPU reports them (independently of
+  // best_integrator_isa: __builtin_cpu_supports asked here directly).
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  const IntegratorIsa widest = __builtin_cpu_supports("avx512f") ? IntegratorIsa::avx512
+                               : __builtin_cpu_supports("avx")   ? IntegratorIsa::avx
+                                                                 : IntegratorIsa::baseline;
+#else
+  const IntegratorIsa widest = IntegratorIsa::baseline;
+#endif
+  EXPECT_EQ(best_integrator_isa(), widest);
+  ConstantRoad road(0.0);
+  EXPECT_EQ(QuarterCarPlant(PlantParams{}, road).integrator_isa(), widest);
+  EXPECT_TRUE(integrator_isa_supported(IntegratorIsa::baseline));
+  for (const IntegratorIsa isa : {IntegratorIsa::baseline, IntegratorIsa::avx, IntegratorIsa::avx512}) {
+    QuarterCarPlant plant(PlantParams{}, road);
+    if (integrator_isa_supported(isa)) {
+      plant.set_integrator_isa(isa);
+      EXPECT_EQ(plant.integrator_isa(), isa);
+    } else {
+      EXPECT_THROW(plant.set_integrator_isa(isa), std::invalid_argument) << to_string(isa);
+    }
+  }
 }
 
 TEST(QuarterCarPlant, SubstepCountRespectsMaximumStep) {

@@ -371,10 +371,12 @@ EffectiveRoad effective_road(const PlantParams& params, const PlantVector& x,
 /// Spool position at the orifice for spool position x_sp.
 double valve_opening_m(const ActuatorParams& actuator, double x_v_anchor, double x_sp_m);
 
-/// Which instruction set the integrator's inner loop is compiled for. Both
-/// give the same results bit for bit (the same IEEE operations in the same
-/// order; tested); avx only encodes them more compactly (docs/performance.md).
-enum class IntegratorIsa { baseline, avx };
+/// Which instruction set the integrator's inner loop is compiled for. All
+/// give the same results bit for bit (the same scalar IEEE operations in the
+/// same order, no fused multiply-add; tested): avx encodes them with three
+/// operands (no register copies), avx512 also has 32 registers instead of 16
+/// (no spills of the stages' states and sums; docs/performance.md).
+enum class IntegratorIsa { baseline, avx, avx512 };
 
 /// Whether this CPU runs `isa` (baseline: always).
 bool integrator_isa_supported(IntegratorIsa isa);
