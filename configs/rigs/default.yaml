@@ -34,6 +34,7 @@ timing:
   gains_timeout_s: 0.5    # lockstep, type1/type2: a controller's wait for the gains of k-1
   lease_s: 2.0            # liveliness lease (AUTOMATIC) of every topic
   depth: 8                # KEEP_LAST depth of the data topics
+  observer_depth: 1024    # with observers: what the data topics' writers keep, so an observer's loss is repaired
   status_period_s: 0.5    # RigStatus + Health period of every process
   wait_for: [ingest, force_controller, valve_controller, tuner]
 

@@ -85,6 +85,32 @@ TEST(RigConfig, OverridesRigAndScenario) {
   EXPECT_EQ(r.qos_of(Topic::valve_command).depth, 8);
 }
 
+TEST(RigConfig, WithObserversDataWritersKeepObserverDepthAndReadersTheirOwn) {
+  // Both timing modes: without observers writers keep what readers keep; with
+  // them a data topic's writer keeps timing.observer_depth (at least the
+  // topic's own depth) and every other topic, and every reader, is unchanged.
+  for (const std::string& file : {kDefault, kRealtime}) {
+    const RigConfig alone = load_rig(file);
+    const RigConfig observed = load_rig(file, {"timing.observers=1"});
+    for (const auto& t : kTopics) {
+      EXPECT_EQ(alone.writer_qos_of(t.topic), alone.qos_of(t.topic)) << file << " " << t.name;
+      EXPECT_EQ(observed.qos_of(t.topic), alone.qos_of(t.topic)) << file << " " << t.name << ": readers keep theirs";
+      transport::QosConfig expected = observed.qos_of(t.topic);
+      if (t.data) expected.depth = 1024;
+      EXPECT_EQ(observed.writer_qos_of(t.topic), expected) << file << " " << t.name;
+    }
+    EXPECT_EQ(observed.qos_of(Topic::sensor_frame).depth, 8) << file;
+    EXPECT_EQ(observed.qos_of(Topic::rig_status).depth, 16) << file;
+  }
+  // A topic's own depth above observer_depth stays; keep_all has no depth to raise.
+  const RigConfig deep = load_rig(kRealtime, {"timing.observers=2", "timing.observer_depth=64",
+                                              "qos.plant_state.depth=100", "qos.force_demand.history=keep_all"});
+  EXPECT_EQ(deep.writer_qos_of(Topic::plant_state).depth, 100);
+  EXPECT_EQ(deep.writer_qos_of(Topic::valve_command).depth, 64);
+  EXPECT_EQ(deep.writer_qos_of(Topic::force_demand), deep.qos_of(Topic::force_demand));
+  EXPECT_EQ(deep.writer_qos_of(Topic::force_demand).history, transport::History::keep_all);
+}
+
 TEST(RigConfig, EveryErrorNamesKeyAndFile) {
   auto has = [](const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; };
   std::string e = error_of({"bogus=1"});

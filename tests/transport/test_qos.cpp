@@ -386,6 +386,65 @@ TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget
   }
 }
 
+TEST_F(QosDds, DeepWriterHistoryRepairsALossMidStreamAtTheRigRate) {
+  // At the rig's 1 kHz, a reader that lost samples in transport asks for them
+  // at the writer's next heartbeat (0.1 s: about 100 samples later). A writer
+  // that keeps 8 samples (timing.depth) has dropped them by then and the
+  // reader is told they are gone: lost for good. One that keeps
+  // timing.observer_depth (1024) sends them again: what the rig's writers do
+  // for its observers (RigConfig::writer_qos_of). The reader is an
+  // observer's (depth 4096, as observer_qos).
+  for (const std::int32_t writer_depth : {1024, 8}) {
+    QosConfig wq;
+    wq.reliability = Reliability::reliable;
+    wq.depth = writer_depth;
+    wq.data_sharing = DataSharing::off;
+    wq.heartbeat_period_s = 0.1;
+    QosConfig rq = wq;
+    rq.depth = 4096;
+    Participant rp(loopback(122, writer_depth > 8 ? "deep_history_reader" : "shallow_history_reader",
+                            TransportKind::udp));
+    Reader<hil_idl::PlantState> reader(rp, "hil/plant_state", rq);
+    LossyWriter lossy(122, wq, 101, 120);  // sequence numbers start at 1: samples 100..119
+    ASSERT_TRUE(reader.wait_for_matched(1, kMatchTimeout));
+    ASSERT_TRUE(lossy.wait_for_matched(kMatchTimeout));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the match's own exchange first
+    constexpr int kSamples = 400;
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < kSamples; ++i) {
+      std::this_thread::sleep_until(start + std::chrono::milliseconds(i));  // 1 kHz
+      hil_idl::PlantState s;
+      s.stamp().frame_seq(static_cast<std::uint64_t>(i));
+      ASSERT_TRUE(lossy.writer()->write(&s));
+    }
+    (void)lossy.writer()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    std::set<std::uint64_t> got;
+    hil_idl::PlantState s;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
+    while (std::chrono::steady_clock::now() < until) {
+      while (reader.take(s)) got.insert(s.stamp().frame_seq());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_EQ(lossy.dropped(), 20) << "the shim dropped what it was told to";
+    const auto lost = static_cast<int>(kSamples - got.size());
+    if (writer_depth > 8) {
+      EXPECT_EQ(lost, 0) << "a deep writer history did not repair the loss";
+    } else {
+      // Samples 100..119 went out 0.28 s or more before the last write; with
+      // a 0.1 s heartbeat at most the ones still among the last 8 could come back.
+      EXPECT_GE(lost, 12) << "a writer keeping 8 samples repaired a loss 100 samples old: the test shows nothing";
+      EXPECT_EQ(got.count(kSamples - 1), 1U) << "the stream after the loss went on";
+      for (std::uint64_t seq = 0; seq < kSamples; ++seq) {
+        if (seq < 100 || seq > 119) {
+          EXPECT_EQ(got.count(seq), 1U) << "sample " << seq << " was not among the dropped";
+        }
+      }
+    }
+    std::cout << "[measured] writer depth " << writer_depth << ": " << lost << " of " << lossy.dropped()
+              << " samples lost in transport stayed lost\n";
+  }
+}
+
 TEST_F(QosDds, UdpTransportTurnsDataSharingOff) {
   Participant p(loopback(118, "qos_udp", TransportKind::udp));
   QosConfig q;

@@ -260,8 +260,15 @@ QosDefaults RigConfig::qos_defaults() const {
   d.deadline_periods = realtime.deadline_periods;
   d.lease_s = timing.lease_s;
   d.depth = timing.depth;
-  if (mode == TimingMode::lockstep && timing.observers > 0) d.depth = std::max(timing.depth, timing.observer_depth);
   return d;
+}
+
+transport::QosConfig RigConfig::writer_qos_of(Topic t) const {
+  transport::QosConfig q = qos_of(t);
+  if (info(t).data && timing.observers > 0 && q.history == transport::History::keep_last) {
+    q.depth = std::max(q.depth, timing.observer_depth);
+  }
+  return q;
 }
 
 void split_overrides(const std::vector<std::string>& overrides, std::vector<std::string>& rig_overrides,

@@ -27,7 +27,8 @@
 ///       gains_timeout_s: 0.5   # lockstep, type1/type2: a controller's wait for the gains of k-1
 ///       lease_s: 2.0           # liveliness lease of every topic
 ///       depth: 8               # KEEP_LAST depth of the data topics
-///       observer_depth: 1024   # lockstep with observers > 0: the data topics' depth (a lagging observer loses nothing)
+///       observer_depth: 1024   # observers > 0: the data topics' writers keep this many samples (readers keep
+///                              # their depth), so a sample an observer lost in transport is sent again
 ///       status_period_s: 0.5   # RigStatus + Health period
 ///       wait_for: [ingest, force_controller, valve_controller, tuner]  # the plant starts when these are ready
 ///     qos:                     # per topic, on top of the defaults of topics.h (only the keys given change)
@@ -72,10 +73,12 @@ struct TimingConfig {
   double gains_timeout_s = 0.5;
   double lease_s = 2.0;
   std::int32_t depth = 8;
-  /// Lockstep with observers: the data topics' KEEP_LAST depth (at least
-  /// `depth`), so a lagging observer's lost samples are repaired from the
-  /// writer's history. One sample per topic is in flight in lockstep, so
-  /// the loop itself does not notice.
+  /// With observers (either timing mode): the KEEP_LAST depth of the data
+  /// topics' writers (at least the topic's own), so a sample an observer
+  /// lost in transport on a loaded machine can still be sent again when the
+  /// observer asks for it, at the writer's next heartbeat (0.1 s: 100 samples
+  /// at 1 kHz, far beyond `depth`). Readers keep the topic's depth: the loop
+  /// wants the newest samples, not a backlog (RigConfig::writer_qos_of).
   std::int32_t observer_depth = 1024;
   double status_period_s = 0.5;
   std::vector<std::string> wait_for{"ingest", "force_controller", "valve_controller", "tuner"};
@@ -142,7 +145,12 @@ struct RigConfig {
   /// QoS of every topic: the defaults with the rig's `qos:` overrides.
   std::array<transport::QosConfig, kTopicCount> qos{};
 
+  /// The QoS of topic `t` for its readers, and for its writers unless writer_qos_of says otherwise.
   const transport::QosConfig& qos_of(Topic t) const { return qos[static_cast<std::size_t>(t)]; }
+  /// The QoS of topic `t` for its writers: qos_of(t), with a data topic's
+  /// KEEP_LAST depth raised to timing.observer_depth when the rig has
+  /// observers (depth is not RxO: readers still match).
+  transport::QosConfig writer_qos_of(Topic t) const;
   /// The participant of process `process_name` (domain id and name filled in).
   transport::ParticipantConfig participant(const std::string& process_name) const;
   /// The process named `name`, or nullptr.

@@ -33,8 +33,9 @@
 /// under its name (again every 0.5 s until the first frame arrives); the
 /// plant waits for `timing.observers` of those. Run the
 /// rig with `--set timing.observers=1` (hil launch --out does) and the
-/// collector sees frame 0 (lockstep then also deepens the writers' history to
-/// timing.observer_depth, so a collector that lags loses nothing).
+/// collector sees frame 0 (the data topics' writers then also keep
+/// timing.observer_depth samples, so a sample the collector lost in transport
+/// is sent again when it asks, at the writer's next heartbeat).
 ///
 /// Threading: one thread calls poll()/run()/finish(); interrupt() may be
 /// called from any thread. Not real-time (allocates per frame).

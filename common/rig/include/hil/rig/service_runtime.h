@@ -94,13 +94,14 @@ class ServiceRuntime {
   const config::Scenario& scenario() const noexcept { return rig_.scenario; }
   transport::Participant& participant() noexcept { return *participant_; }
 
-  /// Creates (once per call) a writer of topic `t` with the rig's QoS (or
-  /// `qos`), owned by the runtime and tracked for Health and the start
-  /// handshake (expected readers: topics.h expected_readers()).
+  /// Creates (once per call) a writer of topic `t` with the rig's writer QoS
+  /// (RigConfig::writer_qos_of, or `qos`), owned by the runtime and tracked
+  /// for Health and the start handshake (expected readers: topics.h
+  /// expected_readers()).
   template <Topic t>
   transport::Writer<IdlType<t>>& writer(std::optional<transport::QosConfig> qos = std::nullopt) {
     auto h = std::make_unique<Holder<transport::Writer<IdlType<t>>>>(
-        *participant_, std::string(topic_name(t)), qos ? *qos : rig_.qos_of(t));
+        *participant_, std::string(topic_name(t)), qos ? *qos : rig_.writer_qos_of(t));
     auto& w = h->endpoint;
     track_writer(t, &w.core(), expected_readers(t, rig_.tuned(), rig_.timing.observers));
     endpoints_.push_back(std::move(h));

@@ -25,8 +25,9 @@
 ///
 /// Default QoS (the table of defaults documented in configs/rigs/default.yaml):
 ///  - data topics (sensor_frame .. valve_command): RELIABLE, KEEP_LAST
-///    `timing.depth` (8; lockstep with observers: `timing.observer_depth`,
-///    1024), VOLATILE, liveliness AUTOMATIC with lease
+///    `timing.depth` (8; with observers, the writers keep
+///    `timing.observer_depth`, 1024: RigConfig::writer_qos_of), VOLATILE,
+///    liveliness AUTOMATIC with lease
 ///    `timing.lease_s`, and in real-time mode a deadline of
 ///    `realtime.deadline_periods` x the control period (none in lockstep,
 ///    where the rig runs as fast as its slowest process).
