@@ -3,3 +3,4 @@
 add_executable(bench_recording bench_recording.cpp)
 hil_target_defaults(bench_recording)
 target_link_libraries(bench_recording PRIVATE hil_recording hil_rig SQLite::SQLite3 benchmark::benchmark)
+target_compile_definitions(bench_recording PRIVATE HIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -45,6 +45,7 @@
 #include "hil/recording/recorder.h"
 #include "hil/recording/replayer.h"
 #include "hil/recording/session.h"
+#include "hil/rig/rig_config.h"
 #include "hil/rig/topics.h"
 #include "hil/transport/transport.h"
 
@@ -54,6 +55,7 @@ namespace fs = std::filesystem;
 namespace rec = hil::recording;
 namespace tr = hil::transport;
 using Clock = std::chrono::steady_clock;
+using hil::rig::Topic;
 
 constexpr std::uint32_t kDomain = 100;  // not used by any test (tests/recording/test_support.h)
 double g_seconds = 5.0;
@@ -75,11 +77,23 @@ tr::ParticipantConfig loopback(const std::string& name) {
   return c;
 }
 
+/// The synthetic topic's QoS (reliable, a writer keeps this many samples).
 tr::QosConfig data_qos() {
   tr::QosConfig q;
-  q.depth = 64;  // a writer keeps this many unacknowledged samples
+  q.depth = 64;
   return q;
 }
+
+/// A rig topic's QoS as the rig's own writers have it with one observer
+/// attached (the recorder): configs/rigs/realtime.yaml's, with
+/// RigConfig::writer_qos_of (the data topics' writers keep
+/// timing.observer_depth samples; every topic heartbeats every 0.1 s).
+const hil::rig::RigConfig& bench_rig() {
+  static const hil::rig::RigConfig rig =
+      hil::rig::load_rig(std::string(HIL_SOURCE_DIR) + "/configs/rigs/realtime.yaml", {"timing.observers=1"});
+  return rig;
+}
+tr::QosConfig rig_writer_qos(hil::rig::Topic t) { return bench_rig().writer_qos_of(t); }
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("hil_bench_rec_" + std::to_string(::getpid()));
@@ -92,11 +106,16 @@ fs::path scratch(const std::string& name) {
 /// The rig's ten topics plus the synthetic one, as writers.
 struct Publishers {
   explicit Publishers(tr::Participant& p)
-      : frame(p, "hil/sensor_frame", data_qos()), truth(p, "hil/plant_truth", data_qos()),
-        road(p, "hil/road_sample", data_qos()), state(p, "hil/plant_state", data_qos()),
-        demand(p, "hil/force_demand", data_qos()), command(p, "hil/valve_command", data_qos()),
-        gains(p, "hil/gains", data_qos()), rig_cmd(p, "hil/rig_command", data_qos()),
-        status(p, "hil/rig_status", data_qos()), health(p, "hil/health", data_qos()),
+      : frame(p, "hil/sensor_frame", rig_writer_qos(Topic::sensor_frame)),
+        truth(p, "hil/plant_truth", rig_writer_qos(Topic::plant_truth)),
+        road(p, "hil/road_sample", rig_writer_qos(Topic::road_sample)),
+        state(p, "hil/plant_state", rig_writer_qos(Topic::plant_state)),
+        demand(p, "hil/force_demand", rig_writer_qos(Topic::force_demand)),
+        command(p, "hil/valve_command", rig_writer_qos(Topic::valve_command)),
+        gains(p, "hil/gains", rig_writer_qos(Topic::gains)),
+        rig_cmd(p, "hil/rig_command", rig_writer_qos(Topic::rig_command)),
+        status(p, "hil/rig_status", rig_writer_qos(Topic::rig_status)),
+        health(p, "hil/health", rig_writer_qos(Topic::health)),
         fast(p, "bench/fast", data_qos()) {}
 
   bool matched() {
@@ -178,8 +197,10 @@ std::vector<rec::RecordTopic> topics(bool rig, bool fast) {
   if (rig) {
     const char* types[] = {"SensorFrame", "PlantTruth", "RoadSample", "PlantState", "ForceDemand",
                            "ValveCommand", "Gains", "RigCommand", "RigStatus", "Health"};
+    // As the recorder reads a rig (record_config.cpp): the topic's QoS, observer_qos for the reader.
     for (std::size_t i = 0; i < hil::rig::kTopics.size(); ++i) {
-      v.push_back({std::string(hil::rig::kTopics[i].name), rec::find_type(types[i]), data_qos(), reader});
+      const tr::QosConfig& q = bench_rig().qos_of(hil::rig::kTopics[i].topic);
+      v.push_back({std::string(hil::rig::kTopics[i].name), rec::find_type(types[i]), q, hil::rig::observer_qos(q)});
     }
   }
   if (fast) v.push_back({"bench/fast", rec::find_type("SensorFrame"), data_qos(), reader});
