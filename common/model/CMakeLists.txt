@@ -12,5 +12,7 @@ target_link_libraries(hil_model PUBLIC hil_core hil_road Eigen3::Eigen)
 # sqrt need not set errno (nothing reads it). Neither changes a result.
 # No contraction: the loop's AVX-512 compilation may use FMA, which would round
 # mul+add once instead of twice and give other bits than the baseline loop.
+# -O3 (the build's -O2 elsewhere): +2 % plant alone, +1.8 % open-loop, paired;
+# the same bits (no -ffast-math, no vectorising).
 set_source_files_properties(src/quarter_car_plant.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-tree-vectorize;-fno-math-errno;-ffp-contract=off")
+  "-O3;-fno-tree-vectorize;-fno-math-errno;-ffp-contract=off")
