@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "hil/ingest/ingest.h"
 #include "hil/model/sensor_model.h"
@@ -86,6 +87,54 @@ TEST(Ingest, OutOfRangeAndStaleFramesAreRejected) {
   EXPECT_EQ(ingest.counters().stale, 1u);
   EXPECT_EQ(ingest.counters().rejected_frames, 2u);
   EXPECT_EQ(ingest.counters().frames, 3u);
+}
+
+TEST(Ingest, EveryChannelAndKindOfBadValueIsClassifiedAsAChannelByChannelCheckWould) {
+  // Brute force over channels x values x velocity source, against the plain
+  // rule: a checked channel is non-finite (NaN, ±inf), or out of range
+  // (outside [min, max], the bounds themselves inside), or good; velocity
+  // channels are not checked when velocities are estimated.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const VelocitySource source : {VelocitySource::measured, VelocitySource::estimated}) {
+    for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+      IngestParams ip;
+      ip.velocity_source = source;
+      const ChannelRange r = ip.ranges[i];
+      const double step = 1e-9 * (r.max - r.min);
+      for (const double value : {nan, inf, -inf, r.max + step, r.min - step, r.max, r.min, 0.5 * (r.min + r.max)}) {
+        Ingest ingest(ip);
+        model::SensorModel sensors(model::SensorParams{});  // identity calibration: raw = value
+        ASSERT_TRUE(ingest.process(sensors.sample(some_truth(), {1, 0})).valid);
+        SensorFrame f = sensors.sample(some_truth(), {2, 0});
+        f.raw[i] = value;
+        const PlantState st = ingest.process(f);
+        const bool velocity = i == ch(SensorChannel::body_vel) || i == ch(SensorChannel::wheel_vel);
+        const bool checked = !velocity || source == VelocitySource::measured;
+        const bool non_finite = checked && !std::isfinite(value);
+        const bool out_of_range = checked && std::isfinite(value) && (value < r.min || value > r.max);
+        const bool rejected = non_finite || out_of_range;
+        SCOPED_TRACE(std::string(model::channel_name(static_cast<SensorChannel>(i))) + " = " + std::to_string(value) +
+                     (source == VelocitySource::measured ? " (measured)" : " (estimated)"));
+        EXPECT_EQ(st.valid, !rejected);
+        EXPECT_EQ(st.reject_mask, rejected ? 1u << i : 0u);
+        EXPECT_EQ(ingest.counters().non_finite, non_finite ? 1u : 0u);
+        EXPECT_EQ(ingest.counters().out_of_range, out_of_range ? 1u : 0u);
+        EXPECT_EQ(ingest.counters().rejected_frames, rejected ? 1u : 0u);
+      }
+    }
+  }
+  // Both kinds in one frame: both counted, both bits set, one rejected frame.
+  Ingest ingest(IngestParams{});
+  model::SensorModel sensors(model::SensorParams{});
+  SensorFrame f = sensors.sample(some_truth(), {1, 0});
+  f.raw[ch(SensorChannel::body_disp)] = nan;
+  f.raw[ch(SensorChannel::spool_pos)] = 1.0;  // beyond ±0.01 m
+  const PlantState st = ingest.process(f);
+  EXPECT_EQ(st.reject_mask, (1u << ch(SensorChannel::body_disp)) | (1u << ch(SensorChannel::spool_pos)));
+  EXPECT_EQ(ingest.counters().non_finite, 1u);
+  EXPECT_EQ(ingest.counters().out_of_range, 1u);
+  EXPECT_EQ(ingest.counters().rejected_frames, 1u);
 }
 
 TEST(Ingest, EstimatedVelocityConvergesToTheAnalyticVelocity) {

@@ -66,23 +66,31 @@ double Ingest::track(Tracker& tr, double pos, double accel) const {
 PlantState Ingest::process(const SensorFrame& frame) {
   ++counters_.frames;
   std::array<double, kSensorChannelCount> v{};
+  // One pass without branches: a channel is bad unless min <= v <= max, which
+  // a NaN fails too, and so does ±inf (the ranges are finite); which of the
+  // two it was is told apart only for a rejected frame.
   std::uint32_t mask = 0;
-  bool non_finite = false;
-  bool out_of_range = false;
-  const bool velocities_measured = params_.velocity_source == VelocitySource::measured;
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
     const auto& c = params_.calibration.channels[i];
     v[i] = c.gain * frame.raw[i] + c.offset;
-    // A rig without velocity sensors reports anything on those channels: not checked, not used.
-    const bool velocity_channel = i == static_cast<std::size_t>(SensorChannel::body_vel) ||
-                                  i == static_cast<std::size_t>(SensorChannel::wheel_vel);
-    if (velocity_channel && !velocities_measured) continue;
-    if (!std::isfinite(v[i])) {
-      mask |= 1u << i;
-      non_finite = true;
-    } else if (v[i] < params_.ranges[i].min || v[i] > params_.ranges[i].max) {
-      mask |= 1u << i;
-      out_of_range = true;
+    const bool inside = v[i] >= params_.ranges[i].min && v[i] <= params_.ranges[i].max;
+    mask |= static_cast<std::uint32_t>(!inside) << i;
+  }
+  // A rig without velocity sensors reports anything on those channels: not checked, not used.
+  if (params_.velocity_source != VelocitySource::measured) {
+    mask &= ~((1u << static_cast<unsigned>(SensorChannel::body_vel)) |
+              (1u << static_cast<unsigned>(SensorChannel::wheel_vel)));
+  }
+  bool non_finite = false;
+  bool out_of_range = false;
+  if (mask != 0) [[unlikely]] {
+    for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+      if ((mask & (1u << i)) == 0) continue;
+      if (std::isfinite(v[i])) {
+        out_of_range = true;
+      } else {
+        non_finite = true;
+      }
     }
   }
   if (have_frame_ && frame.stamp.frame_seq <= last_seq_) mask |= kRejectStale;
