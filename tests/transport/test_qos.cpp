@@ -327,6 +327,18 @@ class LossyWriter {
   dds::DataWriter* writer_ = nullptr;
 };
 
+/// The frame sequence numbers `reader` takes within `window`.
+std::set<std::uint64_t> frame_seqs_taken_within(Reader<hil_idl::PlantState>& reader, std::chrono::milliseconds window) {
+  std::set<std::uint64_t> got;
+  hil_idl::PlantState s;
+  const auto until = std::chrono::steady_clock::now() + window;
+  while (std::chrono::steady_clock::now() < until) {
+    while (reader.take(s)) got.insert(s.stamp().frame_seq());
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return got;
+}
+
 TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget) {
   // The last 20 of 300 samples are lost on their first way out: nothing
   // later tells the reader of the gap but the writer's heartbeat. With the
@@ -364,13 +376,7 @@ TEST_F(QosDds, HeartbeatPeriodRepairsATailLostInTransportWithinTheShutdownBudget
     const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // What has arrived by now (a repaired sample is in the reader's history
     // when the writer sees its acknowledgement).
-    std::set<std::uint64_t> got;
-    hil_idl::PlantState s;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-    while (std::chrono::steady_clock::now() < until) {
-      while (reader.take(s)) got.insert(s.stamp().frame_seq());
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    const std::set<std::uint64_t> got = frame_seqs_taken_within(reader, std::chrono::milliseconds(200));
     EXPECT_EQ(lossy.dropped(), 20) << "the shim dropped what it was told to";
     if (rig_heartbeat) {
       EXPECT_TRUE(acked) << "not acknowledged within 2 s";
@@ -418,13 +424,7 @@ TEST_F(QosDds, DeepWriterHistoryRepairsALossMidStreamAtTheRigRate) {
       ASSERT_TRUE(lossy.writer()->write(&s));
     }
     (void)lossy.writer()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-    std::set<std::uint64_t> got;
-    hil_idl::PlantState s;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
-    while (std::chrono::steady_clock::now() < until) {
-      while (reader.take(s)) got.insert(s.stamp().frame_seq());
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    const std::set<std::uint64_t> got = frame_seqs_taken_within(reader, std::chrono::milliseconds(300));
     EXPECT_EQ(lossy.dropped(), 20) << "the shim dropped what it was told to";
     const auto lost = static_cast<int>(kSamples - got.size());
     if (writer_depth > 8) {
