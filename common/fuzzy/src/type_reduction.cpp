@@ -34,26 +34,16 @@ Endpoint single(std::span<const double> y) noexcept {
   return {y[0], 1, 0};
 }
 
-}  // namespace
-
-double left_value_at(std::span<const double> y, std::span<const double> w_lower,
-                     std::span<const double> w_upper, std::size_t L) noexcept {
+// The centroid with weights `below` for the elements before the switch k and
+// `above` from k on. y_l takes the upper weights below its switch and the
+// lower above it; y_r the reverse: every KM-type search below is written once
+// for (below, above) and called with the pair swapped for the other end.
+double value_at(std::span<const double> y, std::span<const double> below, std::span<const double> above,
+                std::size_t k) noexcept {
   double a = 0.0;
   double b = 0.0;
   for (std::size_t i = 0; i < y.size(); ++i) {
-    const double w = (i < L) ? w_upper[i] : w_lower[i];
-    a += w * y[i];
-    b += w;
-  }
-  return a / b;
-}
-
-double right_value_at(std::span<const double> y, std::span<const double> w_lower,
-                      std::span<const double> w_upper, std::size_t R) noexcept {
-  double a = 0.0;
-  double b = 0.0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    const double w = (i < R) ? w_lower[i] : w_upper[i];
+    const double w = (i < k) ? below[i] : above[i];
     a += w * y[i];
     b += w;
   }
@@ -64,15 +54,13 @@ double right_value_at(std::span<const double> y, std::span<const double> w_lower
 // Karnik–Mendel: start from the centroid with mid weights, locate its switch
 // point, recompute the endpoint at that switch, repeat until the switch no
 // longer moves. Each step is a full O(N) recomputation (what EKM avoids).
-
-Endpoint km_left(std::span<const double> y, std::span<const double> w_lower,
-                 std::span<const double> w_upper) noexcept {
+Endpoint km(std::span<const double> y, std::span<const double> below, std::span<const double> above) noexcept {
   const std::size_t n = y.size();
   if (n < 2) return single(y);
   double a = 0.0;
   double b = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double w = 0.5 * (w_lower[i] + w_upper[i]);
+    const double w = 0.5 * (below[i] + above[i]);  // symmetric: the same bits for either end
     a += w * y[i];
     b += w;
   }
@@ -81,31 +69,7 @@ Endpoint km_left(std::span<const double> y, std::span<const double> w_lower,
   std::size_t it = 0;
   while (it < iteration_cap(n)) {
     ++it;
-    v = left_value_at(y, w_lower, w_upper, k);
-    const std::size_t k2 = locate(y.data(), n, k, v);
-    if (k2 == k) break;
-    k = k2;
-  }
-  return {v, k, it};
-}
-
-Endpoint km_right(std::span<const double> y, std::span<const double> w_lower,
-                  std::span<const double> w_upper) noexcept {
-  const std::size_t n = y.size();
-  if (n < 2) return single(y);
-  double a = 0.0;
-  double b = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double w = 0.5 * (w_lower[i] + w_upper[i]);
-    a += w * y[i];
-    b += w;
-  }
-  std::size_t k = locate(y.data(), n, n / 2 < 1 ? 1 : n / 2, a / b);
-  double v = 0.0;
-  std::size_t it = 0;
-  while (it < iteration_cap(n)) {
-    ++it;
-    v = right_value_at(y, w_lower, w_upper, k);
+    v = value_at(y, below, above, k);
     const std::size_t k2 = locate(y.data(), n, k, v);
     if (k2 == k) break;
     k = k2;
@@ -117,21 +81,22 @@ Endpoint km_right(std::span<const double> y, std::span<const double> w_lower,
 // Wu & Mendel (2009): a better first switch guess (the optimum lies near
 // N/2.4 for y_l and N/1.7 for y_r for typical rule bases) and incremental
 // sums: moving the switch from k to k' changes only the elements between.
-
-Endpoint ekm_left(std::span<const double> y, std::span<const double> w_lower,
-                  std::span<const double> w_upper) noexcept {
+// d = below − above is exact up to sign whichever end (u − l = −(l − u)), so
+// both ends round as when each was written out.
+Endpoint ekm(std::span<const double> y, std::span<const double> below, std::span<const double> above,
+             double first_switch_divisor) noexcept {
   const std::size_t n = y.size();
   if (n < 2) return single(y);
-  std::size_t k = clamp_switch(std::lround(static_cast<double>(n) / 2.4), n);
+  std::size_t k = clamp_switch(std::lround(static_cast<double>(n) / first_switch_divisor), n);
   double a = 0.0;
   double b = 0.0;
   for (std::size_t i = 0; i < k; ++i) {
-    a += w_upper[i] * y[i];
-    b += w_upper[i];
+    a += below[i] * y[i];
+    b += below[i];
   }
   for (std::size_t i = k; i < n; ++i) {
-    a += w_lower[i] * y[i];
-    b += w_lower[i];
+    a += above[i] * y[i];
+    b += above[i];
   }
   double v = a / b;
   std::size_t it = 0;
@@ -139,15 +104,15 @@ Endpoint ekm_left(std::span<const double> y, std::span<const double> w_lower,
     ++it;
     const std::size_t k2 = locate(y.data(), n, k, v);
     if (k2 == k) break;
-    if (k2 > k) {  // elements k..k2-1 switch from lower to upper weight
+    if (k2 > k) {  // elements k..k2-1 take their `below` weight instead of `above`
       for (std::size_t i = k; i < k2; ++i) {
-        const double d = w_upper[i] - w_lower[i];
+        const double d = below[i] - above[i];
         a += d * y[i];
         b += d;
       }
-    } else {  // elements k2..k-1 switch from upper to lower weight
+    } else {  // elements k2..k-1 take their `above` weight instead of `below`
       for (std::size_t i = k2; i < k; ++i) {
-        const double d = w_upper[i] - w_lower[i];
+        const double d = below[i] - above[i];
         a -= d * y[i];
         b -= d;
       }
@@ -158,44 +123,36 @@ Endpoint ekm_left(std::span<const double> y, std::span<const double> w_lower,
   return {v, k, it};
 }
 
+}  // namespace
+
+double left_value_at(std::span<const double> y, std::span<const double> w_lower,
+                     std::span<const double> w_upper, std::size_t L) noexcept {
+  return value_at(y, w_upper, w_lower, L);
+}
+
+double right_value_at(std::span<const double> y, std::span<const double> w_lower,
+                      std::span<const double> w_upper, std::size_t R) noexcept {
+  return value_at(y, w_lower, w_upper, R);
+}
+
+Endpoint km_left(std::span<const double> y, std::span<const double> w_lower,
+                 std::span<const double> w_upper) noexcept {
+  return km(y, w_upper, w_lower);
+}
+
+Endpoint km_right(std::span<const double> y, std::span<const double> w_lower,
+                  std::span<const double> w_upper) noexcept {
+  return km(y, w_lower, w_upper);
+}
+
+Endpoint ekm_left(std::span<const double> y, std::span<const double> w_lower,
+                  std::span<const double> w_upper) noexcept {
+  return ekm(y, w_upper, w_lower, 2.4);
+}
+
 Endpoint ekm_right(std::span<const double> y, std::span<const double> w_lower,
                    std::span<const double> w_upper) noexcept {
-  const std::size_t n = y.size();
-  if (n < 2) return single(y);
-  std::size_t k = clamp_switch(std::lround(static_cast<double>(n) / 1.7), n);
-  double a = 0.0;
-  double b = 0.0;
-  for (std::size_t i = 0; i < k; ++i) {
-    a += w_lower[i] * y[i];
-    b += w_lower[i];
-  }
-  for (std::size_t i = k; i < n; ++i) {
-    a += w_upper[i] * y[i];
-    b += w_upper[i];
-  }
-  double v = a / b;
-  std::size_t it = 0;
-  while (it < iteration_cap(n)) {
-    ++it;
-    const std::size_t k2 = locate(y.data(), n, k, v);
-    if (k2 == k) break;
-    if (k2 > k) {  // elements k..k2-1 switch from upper to lower weight
-      for (std::size_t i = k; i < k2; ++i) {
-        const double d = w_upper[i] - w_lower[i];
-        a -= d * y[i];
-        b -= d;
-      }
-    } else {  // elements k2..k-1 switch from lower to upper weight
-      for (std::size_t i = k2; i < k; ++i) {
-        const double d = w_upper[i] - w_lower[i];
-        a += d * y[i];
-        b += d;
-      }
-    }
-    k = k2;
-    v = a / b;
-  }
-  return {v, k, it};
+  return ekm(y, w_lower, w_upper, 1.7);
 }
 
 // ---------------------------------------------------------------- EIASC
