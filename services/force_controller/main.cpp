@@ -63,20 +63,9 @@ class ForceService {
     hil::ForceDemand demand;
     demand.stamp = s.stamp;
     if (cascade_) demand = force_->update(s, shell_.gains_for(k));
-    const hil::rig::InputFault fault = hil::rig::check_state(s);
-    auto& st = rt_.stats();
-    if (fault != hil::rig::InputFault::none) {
-      reject_.note(fault, k, s.reject_mask);
-      ++st.rejected_inputs;
-      ++st.held_cycles;
-    }
+    shell_.note_rejection(reject_, hil::rig::check_state(s), k, s.reject_mask);
     tr::to_idl(demand, demand_idl_);
-    st.compute.record(hil::rig::monotonic_ns() - t0);
-    delay_.apply(st.cycles);
-    demand_w_.write(demand_idl_);
-    ++st.cycles;
-    st.last = s.stamp;
-    shell_.cursor().done(k);
+    shell_.publish(demand_w_, demand_idl_, k, s.stamp, t0, delay_);
     state_.pop();
   }
 

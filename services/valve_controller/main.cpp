@@ -77,26 +77,16 @@ class ValveService {
     } else if (open_loop_) {
       cmd.i_sv_m = open_loop_->i_sv_m(s.t_s);
     }
-    auto& st = rt_.stats();
     hil::rig::InputFault fault = hil::rig::check_state(s);
     const char* input = "plant_state";
     if (fault == hil::rig::InputFault::none) {
       fault = hil::rig::check_demand(d);
       input = "force_demand";
     }
-    if (fault != hil::rig::InputFault::none) {
-      reject_.input = input;
-      reject_.note(fault, k, s.reject_mask);
-      ++st.rejected_inputs;
-      ++st.held_cycles;
-    }
+    if (fault != hil::rig::InputFault::none) reject_.input = input;  // the last rejection's input, for the report
+    shell_.note_rejection(reject_, fault, k, s.reject_mask);
     tr::to_idl(cmd, command_idl_);
-    st.compute.record(hil::rig::monotonic_ns() - t0);
-    delay_.apply(st.cycles);
-    command_w_.write(command_idl_);
-    ++st.cycles;
-    st.last = s.stamp;
-    shell_.cursor().done(k);
+    shell_.publish(command_w_, command_idl_, k, s.stamp, t0, delay_);
     hil::rig::pop_fronts(state_, demand_);
   }
 

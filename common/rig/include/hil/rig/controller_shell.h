@@ -24,6 +24,7 @@
 
 #include "hil/control/gains.h"
 #include "hil/core/signals.h"
+#include "hil/rig/fault_injection.h"
 #include "hil/rig/frame_join.h"
 #include "hil/rig/inputs.h"
 #include "hil/rig/realtime.h"
@@ -49,6 +50,30 @@ class ControllerShell {
   const hil::Gains& gains_for(std::uint64_t k) noexcept {
     inbox_.apply_before(k);
     return guard_.gains();
+  }
+
+  /// A rejected input of frame k (fault none: nothing): logged in `log`,
+  /// counted in the process's CycleStats as rejected and as a held cycle.
+  void note_rejection(RejectLog& log, InputFault fault, std::uint64_t k, std::uint32_t reject_mask) noexcept {
+    if (fault == InputFault::none) return;
+    log.note(fault, k, reject_mask);
+    ++rt_.stats().rejected_inputs;
+    ++rt_.stats().held_cycles;
+  }
+
+  /// The end of every step: the compute time since t0_ns recorded, the
+  /// injected delay applied (fault injection), frame k's output `sample`
+  /// (stamped `stamp`) published, the cycle counted and the cursor moved on.
+  template <class IdlT>
+  void publish(transport::Writer<IdlT>& writer, const IdlT& sample, std::uint64_t k, const hil::FrameStamp& stamp,
+               std::int64_t t0_ns, const InjectedDelay& delay) {
+    CycleStats& st = rt_.stats();
+    st.compute.record(monotonic_ns() - t0_ns);
+    delay.apply(st.cycles);
+    writer.write(sample);
+    ++st.cycles;
+    st.last = stamp;
+    cursor_.done(k);
   }
 
   /// The cyclic loop until the process is told to stop.
