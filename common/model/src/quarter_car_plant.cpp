@@ -162,7 +162,7 @@ template <class Layout, int kChunk>
 
 /// ...and with AVX-512's EVEX encoding, whose 32 vector registers hold the
 /// stages' states, rates and sums that spill to the stack with 16 (AVX):
-/// +6.5 % open-loop. Still scalar and still the same operations: AVX-512F
+/// open-loop ×1.05, plant alone ×1.08 (paired). Still scalar, the same operations: AVX-512F
 /// brings FMA with it, so this file is compiled with -ffp-contract=off
 /// (common/model/CMakeLists.txt), or mul+add pairs would be fused.
 template <class Layout, int kChunk>
