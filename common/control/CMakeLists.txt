@@ -1,6 +1,8 @@
 # Force loop, valve loop (dynamic SMC and the ordinary-SMC comparator), gains.
 # Plain C++: no DDS, no I/O, no logging.
 add_library(hil_control
+  src/body_reference.cpp
+  src/bypass_blend.cpp
   src/control_params.cpp
   src/controller_model.cpp
   src/gains.cpp

@@ -81,7 +81,7 @@ class PlantService {
   /// Ends step k: the safe-state decision, the plant's advance, the stats.
   void finish_step(std::uint64_t k, bool fresh, std::int64_t t0_ns) noexcept {
     const hil::rig::SafeMode before = plant_.mode();
-    plant_.advance(fresh, last_cmd_.i_sv_m);
+    plant_.advance(fresh, last_cmd_.i_sv_m, last_cmd_.bypass_cmd);
     auto& st = rt_.stats();
     ++st.cycles;
     st.last = truth_.stamp;

@@ -121,6 +121,7 @@ TEST(ControllerModel, ActuatorForceRateEqualsPlantRightHandSide) {
   for (bool backlash : {false, true}) {
     model::PlantParams pp;
     pp.actuator.backlash_enabled = backlash;
+    pp.bypass.enabled = false;  // the controllers' model is eq. (4): no blow-off (test_bypass_blend.cpp has the blend)
     const model::ActuatorParams& a = pp.actuator;
     const double F = a.force_limit_n();
     for (int i = 0; i < 20000; ++i) {

@@ -257,13 +257,41 @@ TEST(RigPlant, SafeStateDisablesTheActuator) {
   }
   EXPECT_EQ(plant.mode(), SafeMode::passive);
   plant.sample(k, 0, truth, road, frame);
-  EXPECT_EQ(truth.f_a_n, 0.0);
+  // "Actuator disabled" is the bypass opened (BypassParams): the force bleeds
+  // away through it, to within what the open bypass's ≈24 N·s/m leave.
+  EXPECT_GT(truth.bypass_opening, 0.9);
+  EXPECT_LT(std::abs(truth.f_a_n), 20.0);
   EXPECT_TRUE(std::isfinite(truth.z_s_m));
   for (int i = 0; i < 3; ++i, ++k) {
     plant.sample(k, 0, truth, road, frame);
     plant.advance(true, 0.0);
   }
   EXPECT_EQ(plant.mode(), SafeMode::normal);
+}
+
+TEST(RigPlant, WithoutABypassTheSafeStateIsThePassiveTwin) {
+  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
+                                              {"duration=1", "actuator.bypass.enabled=false"});
+  SafeStateConfig c;
+  c.max_missed_commands = 5;
+  c.hold_s = 0.05;
+  RigPlant plant(sc, c);
+  PlantTruth truth;
+  RoadSample road;
+  SensorFrame frame;
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(true, 1e-4);
+  }
+  for (; k < 200; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(false, 0.0);
+  }
+  EXPECT_EQ(plant.mode(), SafeMode::passive);
+  plant.sample(k, 0, truth, road, frame);
+  EXPECT_EQ(truth.f_a_n, 0.0);
+  EXPECT_EQ(truth.bypass_opening, 0.0);
 }
 
 TEST(GainsInbox, SetsTakeEffectTheStepAfterTheirFrame) {

@@ -170,6 +170,7 @@ TEST(QuarterCarPlant, BlockedActuatorMatchesClosedFormWithoutLeakage) {
   params.hold_mechanics = true;
   params.actuator.beta_per_s = 0.0;
   params.actuator.backlash_enabled = false;
+  params.bypass.enabled = false;  // eq. (4) as printed: no blow-off below P_s (test_bypass.cpp has it)
   ConstantRoad road(0.0);
   QuarterCarPlant plant(params, road);
   const double x0 = 2e-5;
@@ -501,6 +502,7 @@ TEST(QuarterCarPlant, SubstepCountFromItsCacheEqualsTheFormulaEverywhere) {
   for (const double h : {1e-4, 3e-5, 1e-3 / 3.0, 2.5e-4}) {
     PlantParams params;
     params.integrator.max_step_s = h;
+    params.bypass.blow_off = false;  // its rate would shorten the longer steps (Bypass.* tests that)
     QuarterCarPlant plant(params, road);
     const auto formula = [h](double dt) { return std::max(1, static_cast<int>(std::ceil(dt / h - 1e-9))); };
     std::vector<double> dts;
@@ -537,7 +539,7 @@ TEST(PlantParams, EveryInvalidValueIsNamed) {
   p.vehicle.m_s_kg = -1;
   p.vehicle.k_t_npm = std::nan("");
   p.actuator.tau_s = 0;
-  p.actuator.backlash_half_width_m = 2e-3;
+  p.actuator.backlash_half_width_m = 2.0 * p.actuator.spool_stroke_m;
   p.integrator.max_step_s = 0;
   const Problems problems = p.validate();
   auto has = [&](const std::string& key) {

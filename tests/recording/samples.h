@@ -77,6 +77,7 @@ inline hil_idl::PlantTruth plant_truth(std::uint64_t k) {
   s.x_v_m(tricky(k + 10));
   s.i_sv_applied_m(tricky(k + 11));
   s.tyre_load_n(tricky(k + 12));
+  s.bypass_opening(tricky(k + 21));
   return s;
 }
 
@@ -106,6 +107,7 @@ inline hil_idl::ValveCommand valve_command(std::uint64_t k) {
   s.i_sv_m(tricky(k + 19));
   s.s_f_nps(tricky(k + 20));
   s.limited(k % 2 == 1);
+  s.bypass_cmd(tricky(k + 22));
   return s;
 }
 

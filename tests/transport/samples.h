@@ -83,7 +83,7 @@ class SampleMaker {
     s.stamp = stamp();
     s.t_s = d(); s.z_r_m = d(); s.dz_r_mps = d(); s.z_s_m = d(); s.dz_s_mps = d(); s.ddz_s_mps2 = d();
     s.z_u_m = d(); s.dz_u_mps = d(); s.ddz_u_mps2 = d(); s.f_a_n = d(); s.x_sp_m = d(); s.x_v_m = d();
-    s.i_sv_applied_m = d(); s.tyre_load_n = d();
+    s.i_sv_applied_m = d(); s.tyre_load_n = d(); s.bypass_opening = d();
     return s;
   }
   hil::RoadSample road_sample() {
@@ -103,7 +103,7 @@ class SampleMaker {
     hil::ValveCommand s;
     s.stamp = stamp();
     s.i_sv_m = d(); s.s_f_nps = d();
-    s.limited = b();
+    s.limited = b(); s.bypass_cmd = d();
     return s;
   }
   hil::Gains gains() {
@@ -201,7 +201,7 @@ inline void expect_identical(const hil::PlantTruth& a, const hil::PlantTruth& b)
   HIL_EXPECT_BITS(a, b, z_s_m); HIL_EXPECT_BITS(a, b, dz_s_mps); HIL_EXPECT_BITS(a, b, ddz_s_mps2);
   HIL_EXPECT_BITS(a, b, z_u_m); HIL_EXPECT_BITS(a, b, dz_u_mps); HIL_EXPECT_BITS(a, b, ddz_u_mps2);
   HIL_EXPECT_BITS(a, b, f_a_n); HIL_EXPECT_BITS(a, b, x_sp_m); HIL_EXPECT_BITS(a, b, x_v_m);
-  HIL_EXPECT_BITS(a, b, i_sv_applied_m); HIL_EXPECT_BITS(a, b, tyre_load_n);
+  HIL_EXPECT_BITS(a, b, i_sv_applied_m); HIL_EXPECT_BITS(a, b, tyre_load_n); HIL_EXPECT_BITS(a, b, bypass_opening);
 }
 inline void expect_identical(const hil::RoadSample& a, const hil::RoadSample& b) {
   expect_identical(a.stamp, b.stamp);
@@ -215,6 +215,7 @@ inline void expect_identical(const hil::ForceDemand& a, const hil::ForceDemand& 
 inline void expect_identical(const hil::ValveCommand& a, const hil::ValveCommand& b) {
   expect_identical(a.stamp, b.stamp);
   HIL_EXPECT_BITS(a, b, i_sv_m); HIL_EXPECT_BITS(a, b, s_f_nps); HIL_EXPECT_SAME(a, b, limited);
+  HIL_EXPECT_BITS(a, b, bypass_cmd);
 }
 inline void expect_identical(const hil::Gains& a, const hil::Gains& b) {
   HIL_EXPECT_SAME(a, b, gains_seq);

@@ -284,6 +284,7 @@ int main(int argc, char** argv) {
   spdlog::info("rig '{}' ({}): {} mode, scenario '{}' ({} steps at {} Hz), domain {}, {} processes", rig.name,
                rig.source, hil::rig::to_string(rig.mode), rig.scenario.name, rig.step_count(),
                rig.scenario.sim.rate_hz, rig.domain_id, specs.size());
+  spdlog::info("{}", hil::sim::describe_valve(rig.scenario.plant));
 
   hil::transport::ShmSweep shm(rig.domain_id);
   Supervisor sup(specs);
@@ -605,6 +606,7 @@ int main(int argc, char** argv) {
       nlohmann::json j = collect ? hil::sim::metrics_json({label, summary}) : nlohmann::json{{"label", label}};
       j["scenario"] = rig.scenario.source;
       j["controller_mode"] = hil::config::to_string(rig.scenario.controller.mode);
+      j["valve"] = hil::sim::valve_json(rig.scenario.plant);
       j["steps"] = counts.rows;
       const double sim_s = static_cast<double>(counts.rows) * rig.period_s();
       j["real_time_factor"] = loop_wall_s > 0 ? sim_s / loop_wall_s : 0.0;

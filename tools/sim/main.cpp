@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
       const std::string label = runs[i].label.empty() ? sc.name : sc.name + " " + runs[i].label;
       spdlog::info("run {}/{}: {} ({} s at {} Hz, controller {})", i + 1, runs.size(), label, sc.sim.duration_s,
                    sc.sim.rate_hz, hil::config::to_string(sc.controller.mode));
+      spdlog::info("  {}", hil::sim::describe_valve(sc.plant));
       std::string csv_path = out_csv;
       if (!out_dir.empty()) csv_path = (std::filesystem::path(out_dir) / (sanitize(label) + ".csv")).string();
       std::unique_ptr<hil::sim::RunCsvWriter> csv;
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
       j["controller_mode"] = hil::config::to_string(sc.controller.mode);
       j["steps"] = result.steps;
       j["real_time_factor"] = result.real_time_factor();
+      j["valve"] = hil::sim::valve_json(sc.plant);
       if (!csv_path.empty()) j["csv"] = csv_path;
       all.push_back(j);
     }

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "hil/config/yaml_reader.h"
@@ -35,9 +36,37 @@ void read_actuator(const Section& s, model::ActuatorParams& a) {
   a.alpha_npm5 = s.get_double("alpha", a.alpha_npm5);
   a.P_s_pa = s.get_double("P_s", a.P_s_pa);
   a.gamma = s.get_double("gamma", a.gamma);
+  // The valve's size: either its datasheet rating (valve.rated_flow_lpm at
+  // valve.rated_drop_bar) or its stroke, never both (one source of truth).
+  const Section valve = s.child("valve");
+  if (valve.has("rated_flow_lpm") || valve.has("rated_drop_bar")) {
+    model::ValveRating r = model::kDefaultValve;
+    r.rated_flow_lpm = valve.get_double("rated_flow_lpm", r.rated_flow_lpm);
+    r.rated_drop_bar = valve.get_double("rated_drop_bar", r.rated_drop_bar);
+    if (!(std::isfinite(r.rated_flow_lpm) && r.rated_flow_lpm > 0.0 && r.rated_flow_lpm <= 10000.0)) {
+      valve.add_problem("rated_flow_lpm", std::to_string(r.rated_flow_lpm), "must be in (0, 10000] L/min");
+    } else if (!(std::isfinite(r.rated_drop_bar) && r.rated_drop_bar > 0.0 && r.rated_drop_bar <= 1000.0)) {
+      valve.add_problem("rated_drop_bar", std::to_string(r.rated_drop_bar), "must be in (0, 1000] bar");
+    } else if (s.has("spool_stroke")) {
+      s.add_problem("spool_stroke", "", "the valve's size is given twice: set valve.rated_flow_lpm or spool_stroke, not both");
+    } else {
+      a.spool_stroke_m = model::valve_stroke_for_rating_m(r, a.gamma, a.alpha_npm5);
+    }
+  }
   a.spool_stroke_m = s.get_double("spool_stroke", a.spool_stroke_m);
   a.backlash_enabled = s.get_bool("backlash", a.backlash_enabled);
   a.backlash_half_width_m = s.get_double("backlash_half_width", a.backlash_half_width_m);
+}
+
+void read_bypass(const Section& s, model::BypassParams& b) {
+  b.enabled = s.get_bool("enabled", b.enabled);
+  b.rated_flow_lpm = s.get_double("rated_flow_lpm", b.rated_flow_lpm);
+  b.rated_drop_bar = s.get_double("rated_drop_bar", b.rated_drop_bar);
+  b.transition_bar = s.get_double("transition_bar", b.transition_bar);
+  b.time_constant_s = s.get_double("time_constant_s", b.time_constant_s);
+  b.seat_opening = s.get_double("seat_opening", b.seat_opening);
+  b.blow_off = s.get_bool("blow_off", b.blow_off);
+  b.crack_ratio = s.get_double("crack_ratio", b.crack_ratio);
 }
 
 void read_sensors(const Section& s, model::SensorParams& p) {
@@ -151,6 +180,10 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
   const Section f = s.child("force_loop");
   c.control.force.f_dis_bound_mps2 = f.get_double("f_dis_bound_mps2", c.control.force.f_dis_bound_mps2);
   c.control.force.midpoint_correction = f.get_bool("midpoint_correction", c.control.force.midpoint_correction);
+  const Section ref = f.child("reference");
+  c.control.force.reference.mode = control::parse_reference_mode(
+      ref.get_choice("mode", std::string(control::to_string(c.control.force.reference.mode)), {"paper", "road_following"}));
+  c.control.force.reference.corner_hz = ref.get_double("corner_hz", c.control.force.reference.corner_hz);
   const Section aw = f.child("anti_windup");
   auto& a = c.control.force.anti_windup;
   a.force_limit_margin = aw.get_double("force_limit_margin", a.force_limit_margin);
@@ -161,7 +194,8 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
   const Section v = s.child("valve_loop");
   auto& vl = c.control.valve;
   vl.min_pressure_drop_pa = v.get_double("min_pressure_drop_pa", vl.min_pressure_drop_pa);
-  vl.i_sv_limit_m = v.get_double("i_sv_limit_m", vl.i_sv_limit_m);
+  // Unset: the valve's own stroke (derive_controller_model).
+  vl.i_sv_limit_m = v.get_double("i_sv_limit_m", std::numeric_limits<double>::infinity());
   vl.deadband_crossing_time_s = v.get_double("deadband_crossing_time_s", vl.deadband_crossing_time_s);
   vl.deadband_rate_band_mps = v.get_double("deadband_rate_band_mps", vl.deadband_rate_band_mps);
   vl.ordinary_phi_nps = v.get_double("ordinary_phi_nps", vl.ordinary_phi_nps);
@@ -170,6 +204,18 @@ void read_controller(const Section& s, const std::string& base_dir, ControllerCo
   vl.disturbance_gain = v.get_double("disturbance_gain", vl.disturbance_gain);
   vl.spool_adaptation_memory_s = v.get_double("spool_adaptation_memory_s", vl.spool_adaptation_memory_s);
   vl.spool_adaptation_min_step_m = v.get_double("spool_adaptation_min_step_m", vl.spool_adaptation_min_step_m);
+  const Section bl = v.child("blend");
+  vl.blend.enabled = bl.get_bool("enabled", vl.blend.enabled);
+  vl.blend.open_above = bl.get_double("open_above", vl.blend.open_above);
+  vl.blend.close_below = bl.get_double("close_below", vl.blend.close_below);
+  vl.blend.open_after_periods = bl.get_int("open_after_periods", vl.blend.open_after_periods);
+  vl.blend.min_open_s = bl.get_double("min_open_s", vl.blend.min_open_s);
+  vl.blend.open_time_s = bl.get_double("open_time_s", vl.blend.open_time_s);
+  vl.blend.close_time_s = bl.get_double("close_time_s", vl.blend.close_time_s);
+  vl.blend.horizon_s = bl.get_double("horizon_s", vl.blend.horizon_s);
+  vl.blend.relief_ratio = bl.get_double("relief_ratio", vl.blend.relief_ratio);
+  vl.blend.error_open_n = bl.get_double("error_open_n", vl.blend.error_open_n);
+  vl.blend.force_tolerance_n = bl.get_double("force_tolerance_n", vl.blend.force_tolerance_n);
 
   const Section me = s.child("model_error");
   c.model_error.m_s = me.get_double("m_s", c.model_error.m_s);
@@ -199,9 +245,10 @@ void derive_controller_model(Scenario& sc) {
   c.control.force.actuator = a;
   c.control.valve.vehicle = v;
   c.control.valve.actuator = a;
+  c.control.valve.bypass = sc.plant.bypass;
   c.control.force.period_s = sc.sim.period_s();
   c.control.valve.period_s = sc.sim.period_s();
-  // The command range cannot exceed the valve's stroke.
+  // The command range cannot exceed the valve's stroke (and is the stroke unless set).
   c.control.valve.i_sv_limit_m = std::min(c.control.valve.i_sv_limit_m, a.spool_stroke_m);
 }
 
@@ -319,6 +366,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& where, const 
 
   read_vehicle(top.child("vehicle"), sc.plant.vehicle);
   read_actuator(top.child("actuator"), sc.plant.actuator);
+  read_bypass(top.child("actuator").child("bypass"), sc.plant.bypass);
   const Section road = top.child("road");
   read_road(road, base_dir, sc.road, reader);
   read_road_filter(road.child("filter"), sc.plant.road_filter);

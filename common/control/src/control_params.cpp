@@ -70,6 +70,7 @@ Problems ForceLoopParams::validate(const std::string& prefix) const {
   require(p, wheel_accel_source == WheelAccelSource::measured || wheel_accel_source == WheelAccelSource::model,
           prefix + ".wheel_accel_source", static_cast<double>(wheel_accel_source), "unknown source");
   append(p, anti_windup.validate(prefix + ".anti_windup", period_s));
+  if (reference.mode != ReferenceMode::paper) append(p, reference.validate(prefix + ".reference", period_s));
   return p;
 }
 
@@ -120,6 +121,7 @@ Problems ValveLoopParams::validate(const std::string& prefix) const {
           spool_adaptation_min_step_m, "must be finite and > 0 m");
   require(p, finite_nonnegative(ordinary_phi_nps), prefix + ".ordinary_phi_nps", ordinary_phi_nps,
           "boundary layer of the ordinary law must be finite and >= 0 N/s (0 = sign)");
+  if (blend.enabled && bypass.enabled) append(p, blend.validate(prefix + ".blend", period_s));
   return p;
 }
 

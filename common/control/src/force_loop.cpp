@@ -19,14 +19,14 @@ bool finite_state(const PlantState& s) {
 
 ForceLoop::ForceLoop(const ForceLoopParams& params)
     : params_(params),
-      force_limit_n_(params.anti_windup.force_limit_margin * params.actuator.force_limit_n()) {
-  throw_if_any(params_.validate(), "force loop parameters");
-}
+      force_limit_n_(params.anti_windup.force_limit_margin * params.actuator.force_limit_n()),
+      reference_((throw_if_any(params.validate(), "force loop parameters"), params.reference), params.period_s) {}
 
 void ForceLoop::reset(double f_d0_n) noexcept {
   f_d_n_ = std::isfinite(f_d0_n) ? std::clamp(f_d0_n, -force_limit_n_, force_limit_n_) : 0.0;
   last_s_ = 0.0;
   last_saturated_ = false;
+  reference_.reset();
 }
 
 double ForceLoop::eta(const Gains& gains) const noexcept {
@@ -65,10 +65,14 @@ ForceDemand ForceLoop::update(const PlantState& state, const Gains& gains) noexc
                          ? state.ddz_u_mps2
                          : wheel_accel_model(v, x1, x2, z_u, v_u, state.f_a_n);
 
+  // The reference height and its derivatives (all 0 in paper mode).
+  const ReferenceSample r = reference_.sample(z_u, v_u, a_u);
+
   // Surface (15) and the known part of its derivative: ṡ = K + c ḟ_d, c = λ3/m_s.
-  const double s = l1 * x1 + l2 * x2 + l3 * x3;
+  const double s = l1 * (x1 - r.r) + l2 * (x2 - r.dr) + l3 * (x3 - r.ddr);
   const double c = l3 / m_s;
-  const double K = l1 * x2 + l2 * x3 + c * (-b_s * x3 + b_s * a_u - k_s * x2 + k_s * v_u);
+  const double K = l1 * x2 + l2 * x3 + c * (-b_s * x3 + b_s * a_u - k_s * x2 + k_s * v_u) -
+                   (l1 * r.dr + l2 * r.ddr + l3 * r.d3r);
   const double eta_v = eta(gains);
   const double sat_s = sat(s / phi);
 
@@ -76,7 +80,8 @@ ForceDemand ForceLoop::update(const PlantState& state, const Gains& gains) noexc
   //   ẋ3 = ẋ3_0 + ḟ_d/m_s,  z⃛_u = j_u0 − ḟ_d/m_u.
   const double dx3_0 = (-b_s * (x3 - a_u) - k_s * (x2 - v_u)) / m_s;
   const double j_u0 = (b_s * x3 + k_s * x2 - (b_s + b_t) * a_u - (k_s + k_t) * v_u) / m_u;
-  const double dK0 = l1 * x3 + l2 * dx3_0 + c * (-b_s * dx3_0 + b_s * j_u0 - k_s * x3 + k_s * a_u);
+  const double dK0 = l1 * x3 + l2 * dx3_0 + c * (-b_s * dx3_0 + b_s * j_u0 - k_s * x3 + k_s * a_u) -
+                     (l1 * r.ddr + l2 * r.d3r + l3 * r.d4r);
   const double b = (l2 - c * b_s) / m_s - c * b_s / m_u;
 
   // Law (24), sign restored: c ḟ_d = −(K + η sat(s/φ)) gives ṡ(t_k) = −η sat.
@@ -125,7 +130,8 @@ ForceDemand ForceLoop::update(const PlantState& state, const Gains& gains) noexc
       const double j_u = j_u0 - df / m_u;
       const double d_dx3_0 = (-b_s * (dx3 - j_u) - k_s * (x3 - a_u)) / m_s;
       const double d_j_u0 = (b_s * dx3 + k_s * x3 - (b_s + b_t) * j_u - (k_s + k_t) * a_u) / m_u;
-      const double ddK0 = l1 * dx3 + l2 * d_dx3_0 + c * (-b_s * d_dx3_0 + b_s * d_j_u0 - k_s * dx3 + k_s * j_u);
+      const double ddK0 = l1 * dx3 + l2 * d_dx3_0 + c * (-b_s * d_dx3_0 + b_s * d_j_u0 - k_s * dx3 + k_s * j_u) -
+                          (l1 * r.d3r + l2 * r.d4r + l3 * reference_.fifth_derivative(r, j_u));
       num_rate += 0.5 * T * ddK0;
     }
     ddf = -num_rate / den;
@@ -142,6 +148,7 @@ ForceDemand ForceLoop::update(const PlantState& state, const Gains& gains) noexc
   out.saturated = saturated;
 
   f_d_n_ = std::clamp(f_d_n_ + T * df, -force_limit_n_, force_limit_n_);
+  reference_.advance(z_u);
   last_s_ = s;
   last_saturated_ = saturated;
   return out;

@@ -36,8 +36,11 @@ ValveCommand held(ValveCommand last, const PlantState& state) {
 // ---------------------------------------------------------------------------
 // Dynamic SMC (eq. 26-34)
 
-ValveLoop::ValveLoop(const ValveLoopParams& params) : params_(params) {
-  throw_if_any(params_.validate(), "valve loop parameters");
+ValveLoop::ValveLoop(const ValveLoopParams& params)
+    : params_(params),
+      blend_((throw_if_any(params.validate(), "valve loop parameters"), params.blend), params.actuator,
+             params.period_s),
+      blend_on_(params.blend.enabled && params.bypass.enabled) {
   g_floor_ = params_.g_floor();
   const double T = params_.period_s;
   // c = 1 − e^{−T/τ}: spool travel per period = c (i_sv − x_sp). expm1 keeps it
@@ -105,6 +108,7 @@ void ValveLoop::reset(double x_sp_m) noexcept {
   have_spool_sample_ = false;
   spool_num_ = 0.0;
   spool_den_ = 0.0;
+  blend_.reset();
   last_ = ValveCommand{};
   last_.i_sv_m = std::clamp(x_v_m_, -params_.i_sv_limit_m, params_.i_sv_limit_m);
 }
@@ -221,12 +225,21 @@ ValveCommand ValveLoop::update(const PlantState& state, const ForceDemand& deman
   const bool limited = i_sv > lim || i_sv < -lim;
   i_sv = std::clamp(i_sv, -lim, lim);
 
+  // Saturation-aware blend (bypass_blend.h): with the bypass opening, the
+  // spool is brought to the centre with it, and the prediction (which has no
+  // bypass) neither learns a disturbance nor is trusted next period.
+  const double bypass_cmd = blend_on_ ? blend_.update({susp_vel, f_a, x_sp, demand.f_d_n, demand.df_d_nps, demand.saturated}) : 0.0;
+  if (bypass_cmd > 0.0) {
+    i_sv *= 1.0 - bypass_cmd;
+    disturbance_ = 0.0;
+  }
+
   x_v_m_ = x_v;
   df_a_nps_ = df_a;
   spool_prev_ = x_sp;
   spool_cmd_prev_ = i_sv;
   have_spool_sample_ = true;
-  have_prediction_ = std::isfinite(s_free) && std::isfinite(Phi0) && !at_relief;
+  have_prediction_ = std::isfinite(s_free) && std::isfinite(Phi0) && !at_relief && bypass_cmd == 0.0;
   pred_free_ = s_free;
   pred_gain_ = gain_w;
   pred_Phi_ = Phi0;
@@ -234,6 +247,7 @@ ValveCommand ValveLoop::update(const PlantState& state, const ForceDemand& deman
   last_.i_sv_m = i_sv;
   last_.s_f_nps = s_f;
   last_.limited = limited;
+  last_.bypass_cmd = bypass_cmd;
   return last_;
 }
 

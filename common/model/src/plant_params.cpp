@@ -1,5 +1,6 @@
 #include "hil/model/plant_params.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hil::model {
@@ -7,6 +8,19 @@ namespace {
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 bool finite_nonnegative(double v) { return std::isfinite(v) && v >= 0.0; }
 }  // namespace
+
+double valve_stroke_for_rating_m(const ValveRating& r, double gamma, double alpha_npm5) {
+  const double flow_m3ps = r.rated_flow_lpm / 60000.0;
+  return flow_m3ps / ((gamma / alpha_npm5) * std::sqrt(r.rated_drop_bar * 1e5));
+}
+
+double ActuatorParams::full_stroke_flow_m3ps(double drop_pa) const {
+  return orifice_coefficient() * spool_stroke_m * std::sqrt(std::max(0.0, drop_pa));
+}
+
+double ActuatorParams::rated_flow_lpm(double drop_bar) const { return full_stroke_flow_m3ps(drop_bar * 1e5) * 60000.0; }
+
+double ActuatorParams::no_load_piston_speed_mps() const { return full_stroke_flow_m3ps(P_s_pa) / A_p_m2; }
 
 Problems VehicleParams::validate(const std::string& prefix) const {
   Problems p;
@@ -37,6 +51,38 @@ Problems ActuatorParams::validate(const std::string& prefix) const {
   return p;
 }
 
+double BypassParams::flow_coefficient() const { return rated_flow_lpm / 60000.0 / std::sqrt(rated_drop_bar * 1e5); }
+
+double bypass_flow_m3ps(const BypassParams& b, double opening, double load_pressure_pa) {
+  if (!b.enabled) return 0.0;
+  const double p_tr = b.transition_bar * 1e5;
+  return b.flow_coefficient() * opening * load_pressure_pa / std::sqrt(std::max(std::abs(load_pressure_pa), p_tr));
+}
+
+double blow_off_flow_m3ps(const BypassParams& b, const ActuatorParams& a, double load_pressure_pa) {
+  if (!b.enabled || !b.blow_off) return 0.0;
+  const double p_c = b.crack_ratio * a.P_s_pa;
+  const double k_r = a.full_stroke_flow_m3ps(a.P_s_pa) / (a.P_s_pa - p_c);
+  return std::copysign(k_r * std::max(0.0, std::abs(load_pressure_pa) - p_c), load_pressure_pa);
+}
+
+Problems BypassParams::validate(const std::string& prefix) const {
+  Problems p;
+  require(p, finite_positive(rated_flow_lpm) && rated_flow_lpm <= 10000.0, prefix + ".rated_flow_lpm", rated_flow_lpm,
+          "must be in (0, 10000] L/min");
+  require(p, finite_positive(rated_drop_bar) && rated_drop_bar <= 1000.0, prefix + ".rated_drop_bar", rated_drop_bar,
+          "must be in (0, 1000] bar");
+  require(p, finite_positive(transition_bar) && transition_bar <= 100.0, prefix + ".transition_bar", transition_bar,
+          "must be in (0, 100] bar");
+  require(p, finite_positive(time_constant_s) && time_constant_s >= 1e-4 && time_constant_s <= 10.0,
+          prefix + ".time_constant_s", time_constant_s, "must be in [1e-4, 10] s");
+  require(p, finite_nonnegative(seat_opening) && seat_opening <= 0.1, prefix + ".seat_opening", seat_opening,
+          "must be in [0, 0.1]");
+  require(p, std::isfinite(crack_ratio) && crack_ratio > 0.0 && crack_ratio < 1.0, prefix + ".crack_ratio",
+          crack_ratio, "crack pressure must be a fraction of P_s in (0, 1)");
+  return p;
+}
+
 Problems RoadFilterParams::validate(const std::string& prefix) const {
   Problems p;
   require(p, finite_positive(cutoff_hz), prefix + ".cutoff_hz", cutoff_hz, "must be finite and > 0 Hz");
@@ -53,6 +99,7 @@ Problems IntegratorParams::validate(const std::string& prefix) const {
 Problems PlantParams::validate() const {
   Problems p = vehicle.validate();
   for (auto& q : actuator.validate()) p.push_back(std::move(q));
+  for (auto& q : bypass.validate()) p.push_back(std::move(q));
   for (auto& q : road_filter.validate()) p.push_back(std::move(q));
   for (auto& q : integrator.validate()) p.push_back(std::move(q));
   return p;

@@ -38,6 +38,14 @@ PlantCoefficients::PlantCoefficients(const PlantParams& p)
       force_limit(p.actuator.force_limit_n()),
       stroke(p.actuator.spool_stroke_m),
       play_half_width(p.actuator.play_half_width_m()),
+      blow_off(p.bypass.enabled && p.bypass.blow_off),
+      relief_gain(p.actuator.alpha_npm5 * p.actuator.full_stroke_flow_m3ps(p.actuator.P_s_pa) /
+                  (p.actuator.P_s_pa * (1.0 - p.bypass.crack_ratio))),
+      relief_crack_n(p.bypass.crack_ratio * p.actuator.force_limit_n()),
+      bypass_gain(p.bypass.enabled ? p.actuator.alpha_npm5 * p.bypass.flow_coefficient() : 0.0),
+      inv_A_p(1.0 / p.actuator.A_p_m2),
+      bypass_transition_pa(p.bypass.transition_bar * 1e5),
+      bypass_rate_max(bypass_gain / std::sqrt(bypass_transition_pa)),
       filter_w(2.0 * std::numbers::pi * p.road_filter.cutoff_hz),
       filter_w2(filter_w * filter_w),
       two_filter_w(2.0 * filter_w) {}
@@ -47,9 +55,31 @@ PlantVector plant_derivative(const PlantParams& params, const PlantVector& x, do
   return plant_derivative(PlantCoefficients(params), x, i_sv_m, road_raw, x_v_anchor);
 }
 
+namespace {
+/// RK4's stability bound on the negative real axis is |rate·h| <= 2.78; the
+/// plant keeps 2 (the blow-off's and the bypass's modes are real and fast).
+constexpr double kRk4StableRateStep = 2.0;
+}  // namespace
+
 QuarterCarPlant::QuarterCarPlant(const PlantParams& params, const road::Road& road)
     : params_(params), coeff_((throw_if_any(params.validate(), "plant parameters"), params)), road_(&road) {
+  base_step_s_ = params_.integrator.max_step_s;
+  if (coeff_.blow_off && params_.actuator_active) {
+    base_step_s_ = std::min(base_step_s_, kRk4StableRateStep / coeff_.relief_gain);
+  }
   reset();
+}
+
+void QuarterCarPlant::set_bypass_command(double opening) noexcept {
+  bypass_cmd_ = std::isnan(opening) ? 1.0 : std::clamp(opening, 0.0, 1.0);
+  // A command below the seat opening cannot lift the poppet: closed.
+  if (bypass_cmd_ < params_.bypass.seat_opening) bypass_cmd_ = 0.0;
+}
+
+int QuarterCarPlant::substeps_with_bypass(double dt_s, double opening) const {
+  const double rate = coeff_.bypass_rate_max * std::clamp(opening, 0.0, 1.0);
+  const int n_bypass = static_cast<int>(std::ceil(dt_s * rate / kRk4StableRateStep - 1e-9));
+  return std::max(substeps_for(dt_s), n_bypass);
 }
 
 void QuarterCarPlant::reset(double t0_s) {
@@ -57,6 +87,8 @@ void QuarterCarPlant::reset(double t0_s) {
   x_v_ = 0.0;
   t_s_ = t0_s;
   i_sv_applied_m_ = 0.0;
+  bypass_cmd_ = 0.0;
+  bypass_opening_ = 0.0;
   road_now_ = road_->sample(t0_s);
   if (params_.road_filter.enabled) {
     // Start the filter on the road, at rest, so a road that starts away from 0 has no transient.
@@ -78,7 +110,7 @@ int QuarterCarPlant::substeps_for(double dt_s) const {
   // inside the band that gives it, sparing a division and a ceil on the
   // advance's critical path (≈ 2 % of an open-loop `hil sim` run).
   if (dt_s > substeps_band_.lo_s && dt_s < substeps_band_.hi_s) return substeps_band_.n;
-  const double h = params_.integrator.max_step_s;
+  const double h = base_step_s_;
   const int n = std::max(1, static_cast<int>(std::ceil(dt_s / h - 1e-9)));
   // ceil(q − 1e-9) = n for q = dt/h in (n − 1 + 1e-9, n + 1e-9]; the band keeps
   // 1e-12 relative inside that, far above the rounding of the division, the
@@ -102,6 +134,13 @@ void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   i_sv_applied_m_ = i_sv_m;
   // Eq. (3)'s command clipped to the stroke once: it is held over the whole advance.
   const double i_sv = std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
+  const bool bypass_in_play = coeff_.bypass_gain > 0.0 && params_.actuator_active &&
+                              (bypass_opening_ > 0.0 || bypass_cmd_ > 0.0);
+  if (bypass_in_play) {
+    const int n = substeps_with_bypass(t_end_s - t_s_, std::max(bypass_opening_, bypass_cmd_));
+    detail::with_layout(coeff_, [&](auto layout) { integrate_with_bypass<decltype(layout)>(i_sv, t_end_s, n); });
+    return;
+  }
   const int n = substeps_for(t_end_s - t_s_);
   detail::with_layout(coeff_, [&](auto layout) { integrate<decltype(layout)>(i_sv, t_end_s, n); });
 }
@@ -244,6 +283,28 @@ void QuarterCarPlant::integrate(double i_sv, double t_end_s, int n) {
   t_s_ = t_end_s;
 }
 
+template <class Layout>
+void QuarterCarPlant::integrate_with_bypass(double i_sv, double t_end_s, int n) {
+  const road::SubstepGrid grid{t_s_, t_end_s, n};
+  const detail::SubstepLength len(grid.h_s);
+  const BypassParams& b = params_.bypass;
+  // The lag's exact solution over one sub-step, o → o_cmd + (o − o_cmd) e^{−h/τ_b}.
+  const double decay = std::exp(-grid.h_s / b.time_constant_s);
+  detail::PlantScalars x = detail::PlantScalars::from(x_);
+  for (int k = 0; k < grid.n; ++k) {
+    const int j = k % kRoadChunk;
+    if (j == 0) road_->sample_substeps(grid, k, std::min(kRoadChunk, grid.n - k), road_mid_.data(), road_end_.data());
+    detail::rk4_substep_textbook<Layout>(coeff_, x, x_v_, i_sv, road_now_, road_mid_[j], road_end_[j], len,
+                                         bypass_opening_);
+    detail::project_onto_limits<Layout>(coeff_, x, x_v_);
+    road_now_ = road_end_[j];
+    bypass_opening_ = bypass_cmd_ + (bypass_opening_ - bypass_cmd_) * decay;
+    if (bypass_cmd_ == 0.0 && bypass_opening_ < b.seat_opening) bypass_opening_ = 0.0;  // seated
+  }
+  x_ = x.to_vector();
+  t_s_ = t_end_s;
+}
+
 PlantTruth QuarterCarPlant::truth() const {
   const road::RoadPoint& raw = road_now_;
   // The accelerations: eq. (1)-(2)'s rates, without eq. (4)'s root (ḟ_a is not reported).
@@ -267,6 +328,7 @@ PlantTruth QuarterCarPlant::truth() const {
   out.x_sp_m = x_[kXsp];
   out.x_v_m = x_v_;
   out.i_sv_applied_m = i_sv_applied_m_;
+  out.bypass_opening = bypass_opening_;
   out.tyre_load_n = v.b_t_nspm * (road.dz_r_mps - x_[kDzu]) + v.k_t_npm * (road.z_r_m - x_[kZu]);
   return out;
 }

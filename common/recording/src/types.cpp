@@ -88,6 +88,7 @@ void walk_fields(const hil_idl::PlantTruth& s, FieldSink& f) {
   f.f64("x_v_m", s.x_v_m());
   f.f64("i_sv_applied_m", s.i_sv_applied_m());
   f.f64("tyre_load_n", s.tyre_load_n());
+  f.f64("bypass_opening", s.bypass_opening());
 }
 
 void walk_fields(const hil_idl::RoadSample& s, FieldSink& f) {
@@ -111,6 +112,7 @@ void walk_fields(const hil_idl::ValveCommand& s, FieldSink& f) {
   f.f64("i_sv_m", s.i_sv_m());
   f.f64("s_f_nps", s.s_f_nps());
   f.boolean("limited", s.limited());
+  f.f64("bypass_cmd", s.bypass_cmd());
 }
 
 void walk_fields(const hil_idl::Gains& s, FieldSink& f) {

@@ -14,6 +14,7 @@ RigPlant::RigPlant(const config::Scenario& sc, const SafeStateConfig& safe)
     : road_(road::make_road(sc.road)),
       active_(sc.plant, *road_),
       passive_(passive_params(sc.plant), *road_),
+      bypass_physical_(sc.plant.bypass.enabled && sc.plant.actuator_active),
       sensors_(sc.sensors),
       safe_(safe),
       dt_(sc.sim.period_s()),
@@ -37,9 +38,18 @@ void RigPlant::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth,
   road.dz_r_mps = rp.dz_r_mps;
 }
 
-double RigPlant::advance(bool fresh, double i_sv_m) noexcept {
+double RigPlant::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept {
   const double t = static_cast<double>(k_) * dt_;
   const SafeDecision d = safe_.step(fresh, i_sv_m, t);
+  if (bypass_physical_) {
+    // The safe state's "actuator disabled" is the bypass opened (and the spool
+    // at safe_i_sv_m); in hold the bypass is closed, in normal mode it is the
+    // command's (held with it on a miss).
+    const double o = d.passive ? 1.0 : (safe_.mode() == SafeMode::hold ? 0.0 : bypass_cmd);
+    active_.set_bypass_command(o);
+    active_.advance_to(d.i_sv_m, static_cast<double>(k_ + 1) * dt_);
+    return d.i_sv_m;
+  }
   if (d.passive != on_passive_) {
     // Hand the state over with the actuator force at zero (disabled, or
     // re-enabled from rest).

@@ -58,6 +58,39 @@ nlohmann::json metrics_json(const LabelledSummary& run) {
   return {{"label", run.label}, {"metrics", m}};
 }
 
+std::string describe_valve(const model::PlantParams& plant) {
+  const model::ActuatorParams& a = plant.actuator;
+  const model::BypassParams& b = plant.bypass;
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "valve %.1f L/min at 70 bar (stroke %.2f mm, no-load piston speed %.2f m/s)",
+                a.rated_flow_lpm(70.0), a.spool_stroke_m * 1e3, a.no_load_piston_speed_mps());
+  std::string out = buf;
+  if (!b.enabled) return out + "; no bypass";
+  std::snprintf(buf, sizeof buf, "; bypass %.0f L/min at %.0f bar (%.0f ms)", b.rated_flow_lpm, b.rated_drop_bar,
+                b.time_constant_s * 1e3);
+  out += buf;
+  if (b.blow_off) {
+    std::snprintf(buf, sizeof buf, ", blow-off at %.0f bar", b.crack_ratio * a.P_s_pa * 1e-5);
+    out += buf;
+  }
+  return out;
+}
+
+nlohmann::json valve_json(const model::PlantParams& plant) {
+  const model::ActuatorParams& a = plant.actuator;
+  const model::BypassParams& b = plant.bypass;
+  nlohmann::json j = {{"rated_flow_lpm_at_70bar", a.rated_flow_lpm(70.0)},
+                      {"stroke_m", a.spool_stroke_m},
+                      {"no_load_piston_speed_mps", a.no_load_piston_speed_mps()}};
+  j["bypass"] = {{"enabled", b.enabled},
+                 {"rated_flow_lpm", b.rated_flow_lpm},
+                 {"rated_drop_bar", b.rated_drop_bar},
+                 {"time_constant_s", b.time_constant_s},
+                 {"blow_off", b.blow_off},
+                 {"crack_pressure_pa", b.crack_ratio * a.P_s_pa}};
+  return j;
+}
+
 void write_json_file(const std::string& path, const nlohmann::json& j) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));

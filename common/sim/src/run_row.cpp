@@ -6,7 +6,7 @@ std::array<double, kRunColumnCount> row_values(const RunRow& r) {
   return {r.t_s, r.z_r_m, r.z_s_m, r.dz_s_mps, r.ddz_s_mps2, r.z_u_m, r.dz_u_mps, r.ddz_u_mps2,
           r.f_a_n, r.f_d_n, r.x_sp_m, r.i_sv_m, r.s, r.s_f, r.lambda1, r.lambda2, r.lambda3,
           r.lambda4, r.lambda5, r.dz_r_mps, r.df_d_nps, r.ddf_d_nps2, r.x_v_m, r.tyre_load_n,
-          r.state_valid, r.f_d_saturated, r.i_sv_limited, r.safe_state};
+          r.state_valid, r.f_d_saturated, r.i_sv_limited, r.safe_state, r.bypass_cmd, r.bypass};
 }
 
 RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDemand& demand,
@@ -39,6 +39,8 @@ RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDem
   r.state_valid = state.valid ? 1.0 : 0.0;
   r.f_d_saturated = demand.saturated ? 1.0 : 0.0;
   r.i_sv_limited = command.limited ? 1.0 : 0.0;
+  r.bypass_cmd = command.bypass_cmd;
+  r.bypass = truth.bypass_opening;
   return r;
 }
 

@@ -45,7 +45,10 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
   const double static_load = scenario_.plant.vehicle.static_tyre_load_n();
 
   // Commands in flight when the scenario models a computation delay.
-  std::deque<double> pending(static_cast<std::size_t>(sim.command_delay_steps), 0.0);
+  struct Applied {
+    double i_sv_m, bypass_cmd;
+  };
+  std::deque<Applied> pending(static_cast<std::size_t>(sim.command_delay_steps), Applied{0.0, 0.0});
   auto last_progress = wall_start;
   const auto progress_every = std::chrono::duration<double>(sim.progress_interval_s);
 
@@ -59,7 +62,7 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
     const PlantState state = ingest_.process(frame);
     const ControlOutput out = stack_.step(state);
 
-    double applied = out.command.i_sv_m;
+    Applied applied{out.command.i_sv_m, out.command.bypass_cmd};
     if (!pending.empty()) {
       pending.push_back(applied);
       applied = pending.front();
@@ -68,7 +71,8 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
     const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
     add_row(metrics, row, static_load);
     if (sink) sink(row);
-    plant_.advance_to(applied, static_cast<double>(k + 1) * dt);
+    plant_.set_bypass_command(applied.bypass_cmd);
+    plant_.advance_to(applied.i_sv_m, static_cast<double>(k + 1) * dt);
 
     if (progress && sim.progress_interval_s > 0.0) {
       const auto now = std::chrono::steady_clock::now();

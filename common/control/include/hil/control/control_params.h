@@ -17,6 +17,8 @@
 #include <string>
 #include <string_view>
 
+#include "hil/control/body_reference.h"
+#include "hil/control/bypass_blend.h"
 #include "hil/core/problems.h"
 #include "hil/model/plant_params.h"
 
@@ -92,6 +94,8 @@ struct ForceLoopParams {
   /// with T = 1 ms, which biases s inside the layer and makes z_s drift).
   bool midpoint_correction = true;
   AntiWindupParams anti_windup;
+  /// The height the body is regulated to (body_reference.h): paper (r ≡ 0) or road_following.
+  ReferenceParams reference;
 
   Problems validate(const std::string& prefix = "force_loop") const;
 };
@@ -100,8 +104,13 @@ struct ForceLoopParams {
 struct ValveLoopParams {
   model::VehicleParams vehicle;    ///< only for WheelAccelSource::model (eq. 7)
   model::ActuatorParams actuator;  ///< β, A_p, τ, α, P_s, γ, stroke, play: the controller's copy
+  /// Whether the actuator has a bypass to blend (only `enabled` is read).
+  model::BypassParams bypass;
   double period_s = 1.0e-3;        ///< controller period [s], (0, 0.1]; i_sv is held over it
   ValveLawKind law = ValveLawKind::dynamic;
+  /// Dynamic law: saturation-aware blend of the bypass (bypass_blend.h); off
+  /// without a bypass. The spool command is scaled by (1 − o_cmd).
+  BypassBlendParams blend;
   /// z̈_u in f̈_a = ... − α A_p²(z̈_s − z̈_u). `model` is supported for symmetry
   /// with the force loop, but there the road term enters ṡ_f with the gain
   /// λ4 α A_p² ≈ 4.9e6 N/m: a 5 cm road is ≈ 7e8 N/s², far beyond the valve's
@@ -115,8 +124,9 @@ struct ValveLoopParams {
   /// command goes to the stroke limit instead of to infinity.
   double min_pressure_drop_pa = 1.0e5;
   /// |i_sv| limit [m of spool], (0, actuator.spool_stroke_m]. ValveCommand::limited
-  /// reports clipping.
-  double i_sv_limit_m = 1.0e-3;
+  /// reports clipping. Default: the default valve's full stroke (a scenario
+  /// that does not set `valve_loop.i_sv_limit_m` takes its own valve's stroke).
+  double i_sv_limit_m = model::ActuatorParams{}.spool_stroke_m;
   /// Dynamic law, play compensation: time constant [s] (>= period) with which
   /// the spool is driven across the play's dead band toward the edge that
   /// moves x_v in the wanted direction. period = deadbeat (one step).

@@ -7,6 +7,10 @@
 ///
 /// Surface (eq. 15), x1 = z_s, x2 = ż_s, x3 = z̈_s (body accelerometer):
 ///   s = λ1 x1 + λ2 x2 + λ3 x3,          λ3 p² + λ2 p + λ1 Hurwitz (eq. 16)
+/// or, with a reference height r (body_reference.h; r ≡ 0 in paper mode),
+///   s = λ1 (x1 − r) + λ2 (x2 − ṙ) + λ3 (x3 − r̈)
+/// which adds −(λ1 ṙ + λ2 r̈ + λ3 r⃛) to K below, −(λ1 r̈ + λ2 r⃛ + λ3 r⁗) to K̇
+/// and −(λ1 r⃛ + λ2 r⁗ + λ3 r⁽⁵⁾) to K̈ (none depends on ḟ_d but r⁽⁵⁾ through z⃛_u).
 /// Body (eq. 1 differentiated), with the cascade assumption ḟ_a = ḟ_d:
 ///   m_s ẋ3 = −b_s (x3 − z̈_u) − k_s (x2 − ż_u) + ḟ_d                    (18)
 ///   ṡ = K + (λ3/m_s) ḟ_d,
@@ -74,6 +78,7 @@
 
 #include <cstdint>
 
+#include "hil/control/body_reference.h"
 #include "hil/control/control_params.h"
 #include "hil/core/signals.h"
 
@@ -112,6 +117,7 @@ class ForceLoop {
   double last_s_ = 0.0;
   bool last_saturated_ = false;
   std::uint64_t holds_ = 0;
+  BodyReference reference_;
 };
 
 }  // namespace hil::control

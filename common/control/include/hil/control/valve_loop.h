@@ -27,6 +27,7 @@
 
 #include <Eigen/Core>
 
+#include "hil/control/bypass_blend.h"
 #include "hil/control/control_params.h"
 #include "hil/core/signals.h"
 
@@ -153,6 +154,8 @@ class ValveLoop final : public ValveLaw {
   double df_a_estimate_nps() const noexcept { return df_a_nps_; }
   /// The disturbance estimate used at the last update [N/s of s_f per period].
   double disturbance_estimate() const noexcept { return disturbance_; }
+  /// The bypass blend (its phase, utilisation, openings).
+  const BypassBlend& blend() const noexcept { return blend_; }
   /// The valve time constant the law currently inverts [s] (τ of the model, or
   /// as measured from the spool with spool_adaptation_memory_s > 0).
   double tau_estimate_s() const noexcept { return -params_.period_s / std::log1p(-spool_step_); }
@@ -180,6 +183,8 @@ class ValveLoop final : public ValveLaw {
   double df_a_nps_ = 0.0;
   ValveCommand last_{};
   std::uint64_t holds_ = 0;
+  BypassBlend blend_;
+  bool blend_on_ = false;
 };
 
 /// Ordinary (non-dynamic) sliding-mode comparator, eq. (36).

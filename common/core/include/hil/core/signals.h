@@ -79,6 +79,7 @@ struct PlantTruth {
   double x_v_m = 0.0;          ///< spool position after the play element (reaches the orifice)
   double i_sv_applied_m = 0.0; ///< valve command actually applied this step (after hold / safe state)
   double tyre_load_n = 0.0;    ///< dynamic tyre force k_t(z_r - z_u) + b_t(ż_r - ż_u), positive in compression
+  double bypass_opening = 0.0; ///< the bypass valve's opening o ∈ [0, 1] (model/plant_params.h, BypassParams)
 };
 
 /// Road profile under the wheel at one instant.
@@ -108,6 +109,7 @@ struct ValveCommand {
   double i_sv_m = 0.0;
   double s_f_nps = 0.0;     ///< valve-loop surface s_f = λ4(ḟ_a-ḟ_d) + λ5(f_a-f_d)  [N/s with λ4=1]
   bool limited = false;     ///< command clipped to the valve's range
+  double bypass_cmd = 0.0;  ///< bypass opening commanded, o_cmd ∈ [0, 1] (control/bypass_blend.h)
 };
 
 /// Sliding-surface coefficients and reaching-law parameters for both loops.

@@ -12,6 +12,8 @@
 ///   ẋ_sp    = (i_sv − x_sp)/τ                                                 (3)
 ///   ḟ_a     = −α A_p²(ż_s − ż_u) − β f_a + γ A_p x_v sqrt(P_s − sgn(x_v) f_a/A_p)   (4)
 ///   x_v     = B(x_sp), the play operator (Fig. 3)
+///   ḟ_a    −= α A_p (Q_b(o, f_a) + Q_r(f_a))   bypass and blow-off (BypassParams)
+///   ȯ       = (o_cmd − o)/τ_b                    the bypass opening, o ∈ [0, 1]
 ///
 /// Limits handled explicitly so no NaN can come out:
 ///  - the square-root argument is clamped at 0 (no flow against a pressure
@@ -20,8 +22,13 @@
 ///    inwards, and f_a is clamped after every sub-step;
 ///  - |x_sp| ≤ spool stroke (end stops), likewise; i_sv is clipped to the stroke.
 ///
-/// Input: i_sv held constant (zero-order hold) over advance(dt); dt is split
-/// into the fewest equal RK4 sub-steps no longer than integrator.max_step_s.
+/// Input: i_sv and the bypass command held constant (zero-order hold) over
+/// advance(dt); dt is split into the fewest equal RK4 sub-steps no longer
+/// than integrator.max_step_s (and, with the blow-off, than 2/(α K_r), and,
+/// while the bypass is open, than 2/(α K_b o/sqrt(P_tr)): RK4's stability
+/// bound on the real axis is 2.78/rate). The bypass opening follows its
+/// command exactly (the lag's solution) from sub-step to sub-step and is
+/// frozen within one.
 /// The play operator's memory is updated after each sub-step; within a
 /// sub-step it is frozen (x_v = clamp(anchor, x_sp ± h) stays continuous).
 
@@ -73,6 +80,14 @@ struct PlantCoefficients {
   double force_limit;     ///< P_s A_p [N]
   double stroke;       ///< spool stroke [m]
   double play_half_width;  ///< backlash half-width h [m]; 0 with the play switched off (B = identity)
+  // Bypass and blow-off (BypassParams; the bypass only while open).
+  bool blow_off;
+  double relief_gain;       ///< α K_r [1/s]
+  double relief_crack_n;    ///< P_c A_p [N]
+  double bypass_gain;       ///< α K_b: ḟ_a −= bypass_gain · o · f_a / sqrt(max(|f_a|/A_p, P_tr)) [√Pa/s]
+  double inv_A_p;           ///< 1/A_p [1/m²]
+  double bypass_transition_pa;  ///< P_tr [Pa]
+  double bypass_rate_max;   ///< the fully open bypass's fastest rate α K_b/sqrt(P_tr) [1/s]
   // Road filter.
   double filter_w, filter_w2;
   double two_filter_w;  ///< 2ω (the critically damped filter's damping term)
@@ -184,16 +199,30 @@ constexpr double stop_at_limits(double value, double rate, double limit) {
 /// the root (one multiply less on the serial chain). The integrator carries
 /// the parts from stage to stage (margin_at_stage, f_a_after_substep).
 struct ActuatorRate {
-  double other;  ///< −α A_p² (ż_s − ż_u) − β f_a [N/s]
+  double other;  ///< −α A_p² (ż_s − ż_u) − β f_a [N/s], and the blow-off's and bypass's flow when they pass any
   double gain;   ///< γ √A_p x_v
   double root;   ///< sqrt(max(0, margin)) [√N]
   double rate;   ///< ḟ_a [N/s], after stop_at_limits
 };
 
+/// The blow-off's share of ḟ_a, −α A_p Q_r (0 below the crack pressure).
+[[gnu::always_inline]] inline double blow_off_rate(const PlantCoefficients& c, double f_a) {
+  const double over = std::abs(f_a) - c.relief_crack_n;
+  if (!(c.blow_off && over > 0.0)) [[likely]] return 0.0;
+  return -c.relief_gain * std::copysign(over, f_a);
+}
+
+/// The bypass's share of ḟ_a at opening o, −α A_p Q_b.
+[[gnu::always_inline]] inline double bypass_rate(const PlantCoefficients& c, double f_a, double opening) {
+  return -c.bypass_gain * opening * f_a / std::sqrt(std::max(std::abs(f_a) * c.inv_A_p, c.bypass_transition_pa));
+}
+
 [[gnu::always_inline]] inline ActuatorRate actuator_rate(const PlantCoefficients& c, const PlantScalars& x, double x_v,
-                                                         double margin_n) {
+                                                         double margin_n, double bypass_opening = 0.0) {
   ActuatorRate a;
   a.other = -c.alpha_A_p2 * (x.dz_s - x.dz_u) - c.beta * x.f_a;
+  a.other += blow_off_rate(c, x.f_a);
+  if (bypass_opening > 0.0) a.other += bypass_rate(c, x.f_a, bypass_opening);
   a.gain = c.gamma_sqrt_A_p * x_v;
   a.root = std::sqrt(std::max(0.0, margin_n));
   a.rate = stop_at_limits(x.f_a, a.other + a.gain * a.root, c.force_limit);
@@ -261,18 +290,19 @@ template <class Layout>
   return dx;
 }
 
-/// The right-hand side (1)-(4) at one point. The integrator does not call it
-/// for the actuator (rk4_substep carries eq. 4's parts across the stages);
-/// truth() and plant_derivative() do.
+/// The right-hand side (1)-(4) at one point, with the bypass at `bypass_opening`.
+/// The fast integrator does not call it for the actuator (rk4_substep carries
+/// eq. 4's parts across the stages); the textbook one, truth() and
+/// plant_derivative() do.
 template <class Layout>
 [[gnu::always_inline]] inline PlantScalars plant_rates(const PlantCoefficients& c, const PlantScalars& x,
                                                        double i_sv_clipped_m, const road::RoadPoint& road_raw,
-                                                       double x_v_anchor) {
+                                                       double x_v_anchor, double bypass_opening = 0.0) {
   PlantScalars dx = rates_but_actuator<Layout>(c, x, i_sv_clipped_m, road_raw);
   // Actuator (4): the opening past the play (Fig. 3) sets flow and its direction.
   if constexpr (Layout::actuator) {
     const double x_v = valve_opening(c, x_v_anchor, x.x_sp);
-    dx.f_a = actuator_rate(c, x, x_v, c.force_limit - signed_by(x_v, x.f_a)).rate;
+    dx.f_a = actuator_rate(c, x, x_v, c.force_limit - signed_by(x_v, x.f_a), bypass_opening).rate;
   }
   return dx;
 }
@@ -283,8 +313,29 @@ struct SubstepLength {
   double h, half_h, sixth_h;
 };
 
-/// One classic RK4 sub-step of length h from x, the play memory x_v_anchor
-/// frozen within it; road at the start, middle and end. With the actuator,
+/// One classic RK4 sub-step of length h from x, the textbook formula on
+/// plant_rates: the play memory and the bypass opening frozen within it; road
+/// at the start, middle and end. What the plant integrates while the bypass
+/// is open, and without the actuator.
+template <class Layout>
+[[gnu::always_inline]] inline void rk4_substep_textbook(const PlantCoefficients& c, PlantScalars& x, double x_v_anchor,
+                                                        double i_sv_clipped_m, const road::RoadPoint& r0,
+                                                        const road::RoadPoint& rm, const road::RoadPoint& r1,
+                                                        const SubstepLength& len, double bypass_opening = 0.0) {
+  const PlantScalars k1 = plant_rates<Layout>(c, x, i_sv_clipped_m, r0, x_v_anchor, bypass_opening);
+  Rk4Sum<Layout> sum(k1);
+  const PlantScalars k2 = plant_rates<Layout>(c, stage_point<Layout>(x, len.half_h, k1), i_sv_clipped_m, rm,
+                                              x_v_anchor, bypass_opening);
+  sum.add_middle(k2);
+  const PlantScalars k3 = plant_rates<Layout>(c, stage_point<Layout>(x, len.half_h, k2), i_sv_clipped_m, rm,
+                                              x_v_anchor, bypass_opening);
+  sum.add_middle(k3);
+  sum.add_last(plant_rates<Layout>(c, stage_point<Layout>(x, len.h, k3), i_sv_clipped_m, r1, x_v_anchor,
+                                   bypass_opening));
+  x = sum.step_from(x, len.sixth_h);
+}
+
+/// The same sub-step with the bypass closed, fast: with the actuator,
 /// eq. (4) is evaluated from the previous stage's parts (margin_at_stage,
 /// f_a_after_substep): the same stages up to rounding, with the serial
 /// f_a → sqrt → ḟ_a chain that bounds the simulator's speed shortened from
@@ -298,14 +349,7 @@ template <class Layout>
   const double half_h = len.half_h;
   const double sixth_h = len.sixth_h;
   if constexpr (!Layout::actuator) {
-    const PlantScalars k1 = plant_rates<Layout>(c, x, i_sv_clipped_m, r0, x_v_anchor);
-    Rk4Sum<Layout> sum(k1);
-    const PlantScalars k2 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k1), i_sv_clipped_m, rm, x_v_anchor);
-    sum.add_middle(k2);
-    const PlantScalars k3 = plant_rates<Layout>(c, stage_point<Layout>(x, half_h, k2), i_sv_clipped_m, rm, x_v_anchor);
-    sum.add_middle(k3);
-    sum.add_last(plant_rates<Layout>(c, stage_point<Layout>(x, h, k3), i_sv_clipped_m, r1, x_v_anchor));
-    x = sum.step_from(x, sixth_h);
+    rk4_substep_textbook<Layout>(c, x, x_v_anchor, i_sv_clipped_m, r0, rm, r1, len);
   } else {
     const auto stage = [&](const PlantScalars& p, const road::RoadPoint& r, double x_v, double margin_n,
                            ActuatorRate& a) __attribute__((always_inline)) {
@@ -399,6 +443,15 @@ class QuarterCarPlant {
   /// Integrates over dt_s with i_sv held. Real-time safe: no allocation.
   void advance(double i_sv_m, double dt_s);
 
+  /// The bypass opening the next advances command, o_cmd ∈ [0, 1] (held, like
+  /// i_sv). Out-of-range values are clipped, values below bypass.seat_opening
+  /// close it; NaN opens it (the safe side: an open bypass is the passive
+  /// suspension). No effect with bypass.enabled false or the actuator off.
+  void set_bypass_command(double opening) noexcept;
+  double bypass_command() const noexcept { return bypass_cmd_; }
+  /// The bypass's opening now, o ∈ [0, 1].
+  double bypass_opening() const noexcept { return bypass_opening_; }
+
   /// Integrates up to the absolute time t_end_s with i_sv held. Callers that
   /// step on a fixed grid pass t_end = (k+1)·dt computed from the step index,
   /// so time is never accumulated and every process agrees on it bit for bit.
@@ -411,8 +464,11 @@ class QuarterCarPlant {
   const PlantVector& state() const { return x_; }
   double x_v_m() const { return x_v_; }
   const PlantParams& params() const { return params_; }
-  /// Number of RK4 sub-steps advance(dt_s) takes.
+  /// Number of RK4 sub-steps advance(dt_s) takes with the bypass closed.
   int substeps_for(double dt_s) const;
+  /// Number of RK4 sub-steps advance(dt_s) takes with the bypass at or
+  /// opening towards `opening` (the largest of now and the command).
+  int substeps_with_bypass(double dt_s, double opening) const;
 
   /// The inner loop's instruction set (best_integrator_isa() by default).
   /// @throws std::invalid_argument if this CPU does not support `isa`.
@@ -424,6 +480,9 @@ class QuarterCarPlant {
   /// advance_to's sub-steps for one PlantLayout.
   template <class Layout>
   void integrate(double i_sv_clipped_m, double t_end_s, int substeps);
+  /// The same while the bypass is open or opening (textbook RK4, short sub-steps).
+  template <class Layout>
+  void integrate_with_bypass(double i_sv_clipped_m, double t_end_s, int substeps);
 
   PlantParams params_;
   PlantCoefficients coeff_;
@@ -437,12 +496,15 @@ class QuarterCarPlant {
   std::array<road::RoadPoint, kRoadChunk> road_mid_{};
   std::array<road::RoadPoint, kRoadChunk> road_end_{};
   double i_sv_applied_m_ = 0.0;
+  double bypass_cmd_ = 0.0;      ///< held bypass command o_cmd
+  double bypass_opening_ = 0.0;  ///< bypass opening o
   /// substeps_for's last count and the band of intervals that give it (empty at first).
   struct SubstepBand {
     double lo_s = 0.0, hi_s = 0.0;
     int n = 1;
   };
   mutable SubstepBand substeps_band_;
+  double base_step_s_;  ///< the longest sub-step: max_step_s, or shorter for the blow-off's rate
   IntegratorIsa isa_ = best_integrator_isa();
 };
 

@@ -8,12 +8,12 @@
 ///   sample(k, stamp_ns)        truth_k = plant.truth(), road_k, frame_k = sensors(truth_k)
 ///   advance(fresh, i_sv)       the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
 ///
-/// The safe state's "actuator disabled" is a passive twin of the plant (the
-/// same parameters with actuator_active = false) that takes over the state
-/// with f_a = 0, and hands it back (f_a = 0) when the safe state ends:
-/// QuarterCarPlant has no run-time switch, and its constructor's
-/// actuator_active is exactly the passive suspension of `controller.mode:
-/// passive`.
+/// The safe state's "actuator disabled" opens the actuator's bypass
+/// (BypassParams: a physical valve across the piston, within 2 % of the
+/// passive suspension fully open) with the spool at safe_i_sv_m. Without a
+/// bypass (actuator.bypass.enabled: false) it is a passive twin of the plant
+/// (the same parameters with actuator_active = false) that takes over the
+/// state with f_a = 0, and hands it back (f_a = 0) when the safe state ends.
 ///
 /// Real-time safe after construction: sample() and advance() do not
 /// allocate, log or throw.
@@ -42,9 +42,10 @@ class RigPlant {
   void sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
               SensorFrame& frame) noexcept;
 
-  /// Ends step k: `fresh` = the command for frame k arrived (value i_sv_m).
+  /// Ends step k: `fresh` = the command for frame k arrived (values i_sv_m,
+  /// bypass_cmd; on a miss the last command's, held).
   /// @return the command actually applied (after hold / safe state)
-  double advance(bool fresh, double i_sv_m) noexcept;
+  double advance(bool fresh, double i_sv_m, double bypass_cmd = 0.0) noexcept;
 
   std::uint64_t step() const noexcept { return k_; }
   double period_s() const noexcept { return dt_; }
@@ -60,6 +61,7 @@ class RigPlant {
   std::unique_ptr<road::Road> road_;
   model::QuarterCarPlant active_;
   model::QuarterCarPlant passive_;
+  bool bypass_physical_;  ///< the safe state opens the bypass instead of switching to the twin
   model::SensorModel sensors_;
   SafeStateMachine safe_;
   double dt_;

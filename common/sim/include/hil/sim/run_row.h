@@ -41,16 +41,18 @@ struct RunRow {
   double f_d_saturated = 0.0; ///< force-loop anti-windup active
   double i_sv_limited = 0.0;  ///< valve command clipped
   double safe_state = 0.0;    ///< plant in its safe state (rig only)
+  double bypass_cmd = 0.0;    ///< bypass opening commanded (the blend)
+  double bypass = 0.0;        ///< bypass opening in the plant
 };
 
-inline constexpr std::size_t kRunColumnCount = 28;
+inline constexpr std::size_t kRunColumnCount = 30;
 
 /// Column names, in CSV order (the first 19 are the design's header).
 inline constexpr std::array<std::string_view, kRunColumnCount> kRunColumns = {
     "t", "z_r", "z_s", "dz_s", "ddz_s", "z_u", "dz_u", "ddz_u", "f_a", "f_d", "x_sp", "i_sv",
     "s", "s_f", "lambda1", "lambda2", "lambda3", "lambda4", "lambda5",
     "dz_r", "df_d", "ddf_d", "x_v", "tyre_load", "state_valid", "f_d_saturated", "i_sv_limited",
-    "safe_state"};
+    "safe_state", "bypass_cmd", "bypass"};
 
 /// Values in column order.
 std::array<double, kRunColumnCount> row_values(const RunRow& row);
