@@ -9,7 +9,8 @@ bash tools/install-deps.sh
 bash tools/build.sh
 mkdir -p out
 bin=./build/bin
-rig="${1:-configs/rigs/default.yaml}"
+# The main job's rig: ISO 8608 class C at 72 km/h (configs/rigs/comfort.yaml says why).
+rig="${1:-configs/rigs/comfort.yaml}"
 scenario=configs/scenarios/paper_road1.yaml
 
 if [ -x "$bin/hil-launch" ] && [ -f "$rig" ]; then
@@ -31,5 +32,8 @@ echo
 echo "== the same scenario, passive suspension, for comparison =="
 "$bin/hil" sim --config "$scenario" --set controller.mode=passive --out out/passive.csv --metrics out/passive_metrics.json
 "$bin/hil" plot out/passive.csv out/active.csv --label passive --label "$active_label" --out out/figures
+echo
+echo "== result: $active_label against passive, same road (ratio < 1: the active suspension is better) =="
+"$bin/hil" table out/active_metrics.json out/passive_metrics.json --label "$active_label" --label passive
 echo
 echo "Results: out/active_metrics.json, out/passive_metrics.json, run CSVs in out/, figures in out/figures/"

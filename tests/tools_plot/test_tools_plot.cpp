@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 const std::string kPlot = HIL_PLOT_EXE;
 const std::string kReport = HIL_REPORT_EXE;
 const std::string kSim = HIL_SIM_EXE;
+const std::string kTable = HIL_TABLE_EXE;
 const std::string kSource = HIL_SOURCE_DIR;
 const std::string kData = HIL_TOOLS_PLOT_DATA;
 const std::string kTinyMatrix = kData + "/tiny_matrix.yaml";
@@ -399,3 +400,51 @@ TEST_F(ToolsTest, ReportCheckWithoutPageFails) {
 }
 
 }  // namespace
+
+// ---- hil table --------------------------------------------------------------
+
+namespace hil_table {
+
+/// The value printed in `row` (the line starting with the metric's name) at column `col` (0 = first run).
+double cell(const std::string& text, const std::string& metric, int col) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(metric + " ", 0) != 0) continue;
+    std::istringstream f(line.substr(line.find(']') + 1));
+    double v = 0.0;
+    for (int i = 0; i <= col; ++i) f >> v;
+    return v;
+  }
+  return std::nan("");
+}
+
+}  // namespace hil_table
+
+TEST_F(ToolsTest, TableShowsEachRunAndItsRatioToTheReference) {
+  // Two real runs' metrics; the ratio column must equal the quotient of the
+  // values hil sim wrote (read back from the JSON here, a second path).
+  const std::string a = (dir_ / "a.json").string(), p = (dir_ / "p.json").string();
+  sim_csv("a", "fixed", a);
+  sim_csv("p", "passive", p);
+  const Proc r = run(quote(kTable) + " " + quote(a) + " " + quote(p) + " --label active --label passive");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto value = [&](const std::string& file, const std::string& metric) {
+    return nlohmann::json::parse(slurp(file))["metrics"][metric]["value"].get<double>();
+  };
+  for (const char* m : {"rms_body_accel_mps2", "rms_wk_body_accel_mps2", "max_susp_travel_m"}) {
+    const double va = value(a, m), vp = value(p, m);
+    EXPECT_NEAR(hil_table::cell(r.out, m, 0), va, 1e-3 * std::abs(va)) << m << "\n" << r.out;
+    EXPECT_NEAR(hil_table::cell(r.out, m, 1), vp, 1e-3 * std::abs(vp)) << m;
+    EXPECT_NEAR(hil_table::cell(r.out, m, 2), va / vp, 1e-3) << m;
+  }
+  EXPECT_NE(r.out.find("/ passive"), std::string::npos) << r.out;
+  // A missing file and a file without metrics are named.
+  const Proc missing = run(quote(kTable) + " " + quote(a) + " " + quote((dir_ / "nope.json").string()));
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos) << missing.err;
+  std::ofstream(dir_ / "bad.json") << "{\"label\": 1}";
+  const Proc bad = run(quote(kTable) + " " + quote(a) + " " + quote((dir_ / "bad.json").string()));
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+}

@@ -26,6 +26,7 @@ constexpr Command kCommands[] = {
     {"monitor", "live rates, latency and deadline misses of a running rig"},
     {"bench", "benchmarks against baselines measured in the same run"},
     {"plot", "PNG figures from run CSVs"},
+    {"table", "metrics JSON files side by side, with ratios to a reference run"},
     {"report", "regenerate docs/results.md from the scenario matrix"},
     {"train", "collect data and train the fuzzy gain tuner"},
 };
