@@ -34,10 +34,12 @@ intro: |
   The cascade dynamic sliding-mode controller (DSMC) of the paper against the passive suspension and
   the ordinary SMC comparator, on the paper's two roads (as printed, and through the tyre-enveloping
   filter), a cosine bump and an ISO 8608 class C road, with the gains tuned online by the trained
-  type-1 and type-2 fuzzy networks (`configs/tuners/`, trained by `hil train`). Per-road best fixed
-  gains (`hil tune`) and the feasibility analysis — why the valve's flow capacity (0.33 m/s of piston
-  speed at full stroke) makes the 40 % target unreachable on every road but the bump — are in
-  `docs/control-results.md`; the tuner comparison with held-out cases is in `docs/tuner-results.md`.
+  type-1 and type-2 fuzzy networks (`configs/tuners/`, trained by `hil train`). Every active column
+  has the default valve (38 L/min at 70 bar, sized by the rule of docs/model.md) with the bypass and
+  the saturation-aware blend, except **DSMC, small valve**: the 1 mm valve of earlier versions
+  (5.4 L/min, 0.33 m/s of piston speed fully open). The valve-size table shows the ride against
+  the valve's rating. Per-road best fixed gains (`hil tune`) are in `docs/control-results.md`; the
+  tuner comparison with held-out cases is in `docs/tuner-results.md`.
 
 figure_size: [800, 500]
 # The figures are committed with the page and regenerated with it: the png
@@ -56,6 +58,8 @@ columns:
     overrides: [controller.mode=fixed, controller.gains_preset=paper]
   - label: DSMC, recommended gains
     overrides: [controller.mode=fixed, controller.gains_preset=recommended]
+  - label: DSMC, small valve
+    overrides: [controller.mode=fixed, controller.gains_preset=recommended, actuator.spool_stroke=1e-3]
   - label: ordinary SMC
     overrides: [controller.mode=fixed, controller.gains_preset=recommended, controller.valve_law=ordinary]
   - label: type-1 tuned
@@ -91,6 +95,45 @@ tables:
       - road: road 2 step, printed
         name: road2_step
         signals: [road, z_s, dz_s, ddz_s, i_sv, force]
+
+  - title: Valve size
+    description: |
+      The recommended fixed gains with the bypass and the blend, on valves of five catalogue ratings
+      (L/min at 70 bar; with Table 1's γ/α the stroke is 0.184 mm per L/min): the 1 mm small valve
+      (5.4 L/min), 10, 19, the default 38 (the sizing rule's choice) and 63 L/min. Ratios to passive.
+    columns:
+      - label: passive
+        overrides: [controller.mode=passive]
+      - label: 5.4 L/min (small valve)
+        overrides: [controller.mode=fixed, actuator.spool_stroke=1e-3]
+      - label: 10 L/min
+        overrides: [controller.mode=fixed, actuator.valve.rated_flow_lpm=10]
+      - label: 19 L/min
+        overrides: [controller.mode=fixed, actuator.valve.rated_flow_lpm=19]
+      - label: 38 L/min (default)
+        overrides: [controller.mode=fixed, actuator.valve.rated_flow_lpm=38]
+      - label: 63 L/min
+        overrides: [controller.mode=fixed, actuator.valve.rated_flow_lpm=63]
+    metrics: [rms_body_accel, rms_wk_body_accel, max_susp_travel, peak_f_a]
+    ratios: [rms_body_accel, rms_wk_body_accel]
+    roads:
+      - label: ISO 8608 C, 72 km/h
+        scenario: ../scenarios/iso8608_c.yaml
+      - label: ISO 8608 C, tyre filter
+        scenario: ../scenarios/iso8608_c.yaml
+        overrides: [road.filter.enabled=true]
+      - label: road 1, tyre filter
+        scenario: ../scenarios/paper_road1.yaml
+        overrides: [road.filter.enabled=true]
+      - label: road 2 step, tyre filter
+        scenario: ../scenarios/paper_road2_step.yaml
+        overrides: [road.filter.enabled=true]
+      - label: bump
+        scenario: ../scenarios/bump.yaml
+      - label: road 1, printed
+        scenario: ../scenarios/paper_road1.yaml
+      - label: road 2 step, printed
+        scenario: ../scenarios/paper_road2_step.yaml
 
   - title: Robustness to model error
     description: |
@@ -156,11 +199,8 @@ tables:
     description: |
       Each road with the fixed cascade gains `hil tune` found for it (Nelder–Mead over all nine
       gains, `configs/gains/best_*.yaml`, how each was made in `docs/control-results.md`): the best
-      fixed-gain result this structure reached. The printed paper roads use the gains tuned on their
-      filtered versions. Only the bump reaches the issue's 40 % of passive; on the others the time
-      at the force limit and docs/control-results.md's feasibility analysis (the valve passes
-      0.33 m/s of piston speed fully open; an ideal actuator gets 0–4 % of passive with the same
-      gains) show why the valve, not the gains, is the limit.
+      fixed-gain result this structure reached with the default valve. The printed paper roads use
+      the gains tuned on their filtered versions.
     columns:
       - label: passive
         overrides: [controller.mode=passive]
