@@ -10,6 +10,7 @@ add_library(hil_rig
   src/rig_plant.cpp
   src/stats.cpp
   src/inputs.cpp
+  src/command_intake.cpp
   src/realtime.cpp
   src/service_runtime.cpp
   src/controller_shell.cpp

@@ -7,7 +7,8 @@
 // controller needs it to answer the frame).
 //
 // Rejected input (PlantState invalid or non-finite): the force loop holds
-// f_d; the service counts it and logs the reason once per status period.
+// f_d; the service counts it and logs the reason once per status period. A
+// state beyond timing.frame_window is rejected before it is queued.
 // The gains, the lockstep gains gate and the loop: hil::rig::ControllerShell.
 
 #include <optional>
@@ -30,7 +31,8 @@ class ForceService {
         shell_(rt),
         cascade_(rt.scenario().controller.uses_cascade()),
         state_r_(rt.reader<Topic::plant_state>()),
-        demand_w_(rt.writer<Topic::force_demand>()) {
+        demand_w_(rt.writer<Topic::force_demand>()),
+        state_(shell_.frame_window()) {
     if (cascade_) {
       force_.emplace(rt.scenario().controller.control.force);
       force_->reset();
@@ -52,7 +54,7 @@ class ForceService {
   void take_inputs() noexcept {
     while (state_r_.take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      state_.offer(state_in_, shell_.cursor(), shell_.join());
+      shell_.offer(state_, state_in_, reject_, "plant_state");
     }
   }
 

@@ -3,7 +3,10 @@
 // hil/sensor_frame, in order, gives one hil/plant_state with the frame's
 // stamp; a rejected frame (non-finite or out-of-range channel, stale
 // sequence) is published valid = false with the last good values held, and
-// its reason is logged (at most once per status period).
+// its reason is logged (at most once per status period). A frame beyond
+// timing.frame_window of the newest one (hil::rig::FrameWindow) is rejected
+// before ingest sees it: counted, logged, not published, and the genuine
+// frames after it are not stale.
 #include <spdlog/spdlog.h>
 
 #include "hil/ingest/ingest.h"
@@ -22,7 +25,8 @@ class IngestService {
       : rt_(rt),
         ingest_(rt.scenario().ingest),
         frame_r_(rt.reader<Topic::sensor_frame>()),
-        state_w_(rt.writer<Topic::plant_state>()) {
+        state_w_(rt.writer<Topic::plant_state>()),
+        window_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
     ingest_.reset();
     waiter_.add(frame_r_);
     rt_.watch_commands(waiter_);
@@ -45,20 +49,35 @@ class IngestService {
   void step() noexcept {
     const std::int64_t t0 = hil::rig::monotonic_ns();
     tr::from_idl(frame_idl_, frame_);
-    const hil::PlantState state = ingest_.process(frame_);
-    tr::to_idl(state, state_idl_);
-    state_w_.write(state_idl_);
     auto& st = rt_.stats();
-    ++st.cycles;
-    st.last = state.stamp;
-    if (!state.valid) reject_.note(hil::rig::InputFault::invalid, state.stamp.frame_seq, state.reject_mask);
+    using hil::rig::InputFault;
+    if (!window_.admit(frame_.stamp.frame_seq)) {
+      future_.note(InputFault::future_frame, frame_.stamp.frame_seq);
+      st.last_rejection = InputFault::future_frame;
+    } else {
+      const hil::ingest::IngestCounters before = ingest_.counters();
+      const hil::PlantState state = ingest_.process(frame_);
+      tr::to_idl(state, state_idl_);
+      state_w_.write(state_idl_);
+      ++st.cycles;
+      st.last = state.stamp;
+      const auto& c = ingest_.counters();
+      if (!state.valid) reject_.note(InputFault::invalid, state.stamp.frame_seq, state.reject_mask);
+      if (c.out_of_range > before.out_of_range) st.last_rejection = InputFault::out_of_range;
+      if (c.non_finite > before.non_finite) st.last_rejection = InputFault::non_finite;
+    }
+    // Ingest's own counters per reason (a frame may have both), and the frames beyond the window.
     const auto& c = ingest_.counters();
-    st.rejected_inputs = c.rejected_frames;
+    st.rejected_inputs = c.rejected_frames + future_.count;
+    st.rejected_by_fault[static_cast<std::size_t>(InputFault::non_finite)] = c.non_finite;
+    st.rejected_by_fault[static_cast<std::size_t>(InputFault::out_of_range)] = c.out_of_range;
+    st.rejected_by_fault[static_cast<std::size_t>(InputFault::future_frame)] = future_.count;
     st.stale_inputs = c.stale;
     st.compute.record(hil::rig::monotonic_ns() - t0);
   }
 
   void report() {
+    hil::rig::warn_new_rejections(future_, "nothing published for it");
     const std::uint64_t n = reject_.take_unreported();
     if (n == 0) return;
     const auto& c = ingest_.counters();
@@ -77,6 +96,8 @@ class IngestService {
   hil_idl::PlantState state_idl_;
   hil::SensorFrame frame_;
   hil::rig::RejectLog reject_{"sensor_frame"};
+  hil::rig::FrameWindow window_;
+  hil::rig::RejectLog future_{"sensor_frame"};
 };
 
 }  // namespace

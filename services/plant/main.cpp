@@ -9,6 +9,10 @@
 // realtime  tick k on an absolute CLOCK_MONOTONIC schedule: the newest
 //           command (it should answer frame k-1; older = missed, zero-order
 //           hold), advance, publish frame k.
+// Every command enters through hil::rig::CommandIntake: a non-finite or
+// out-of-stroke command, one for a frame beyond timing.frame_window of the
+// expected one, or one of a second writer is rejected (counted per reason on
+// Health, logged once per status period) and never applied.
 // Either: safe_state.max_missed_commands consecutive misses -> safe state
 // (valve at safe_i_sv_m for hold_s, then passive), left after
 // safe_state.resume_after fresh commands. After sim.step_count() steps a
@@ -43,7 +47,8 @@ class PlantService {
         frame_w_(rt.writer<Topic::sensor_frame>()),
         truth_w_(rt.writer<Topic::plant_truth>()),
         road_w_(rt.writer<Topic::road_sample>()),
-        cmd_r_(rt.reader<Topic::valve_command>()) {
+        cmd_r_(rt.reader<Topic::valve_command>()),
+        intake_(rt.scenario().plant.actuator.spool_stroke_m, static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
     rt_.on_report([this] { report(); });
   }
 
@@ -81,7 +86,7 @@ class PlantService {
   /// Ends step k: the safe-state decision, the plant's advance, the stats.
   void finish_step(std::uint64_t k, bool fresh, std::int64_t t0_ns) noexcept {
     const hil::rig::SafeMode before = plant_.mode();
-    plant_.advance(fresh, last_cmd_.i_sv_m);
+    plant_.advance(fresh, intake_.latest().i_sv_m);
     auto& st = rt_.stats();
     ++st.cycles;
     st.last = truth_.stamp;
@@ -92,6 +97,7 @@ class PlantService {
     if (plant_.mode() != before) {
       switch (plant_.mode()) {
         case hil::rig::SafeMode::hold:
+          intake_.release_owner();  // the owner went quiet: a restarted valve controller may take over
           rt_.set_state(hil_idl::PROCESS_SAFE_STATE, "safe state: no fresh valve command; valve at safe_i_sv_m");
           break;
         case hil::rig::SafeMode::passive:
@@ -104,21 +110,23 @@ class PlantService {
     }
   }
 
-  /// Takes every command that arrived; keeps the newest in last_cmd_.
-  /// @return true if the command for frame `expect` is among them
+  /// Takes every command that arrived, each through the intake (rejected
+  /// ones counted, never applied); the newest accepted is intake_.latest().
+  /// @return true if an accepted command for frame `expect` is among them
   bool take_commands(std::uint64_t expect) noexcept {
     bool fresh = false;
-    while (cmd_r_.take(cmd_idl_)) {
-      const std::uint64_t seq = cmd_idl_.stamp().frame_seq();
-      if (seq == expect) {
+    while (cmd_r_.take(cmd_idl_, cmd_meta_)) {
+      tr::from_idl(cmd_idl_, cmd_);
+      const hil::rig::InputFault fault = intake_.offer(cmd_, cmd_meta_.writer_guid, expect);
+      if (fault != hil::rig::InputFault::none) {
+        rt_.stats().reject(fault);
+        continue;
+      }
+      if (cmd_.stamp.frame_seq == expect) {
         fresh = true;
       } else {
         ++late_;
         ++rt_.stats().stale_inputs;
-      }
-      if (!have_cmd_ || seq >= last_cmd_.stamp.frame_seq) {
-        tr::from_idl(cmd_idl_, last_cmd_);
-        have_cmd_ = true;
       }
     }
     return fresh;
@@ -165,7 +173,7 @@ class PlantService {
       if (t0 - tick > period_ns) ++rt_.stats().skipped_frames;  // this tick started a period late
       // Fresh: the command answering the previous frame arrived (now or earlier).
       take_commands(k - 1);
-      const bool fresh = have_cmd_ && last_cmd_.stamp.frame_seq == k - 1;
+      const bool fresh = intake_.have() && intake_.latest().stamp.frame_seq == k - 1;
       finish_step(k - 1, fresh, t0);
       if (k < n) publish(k, hil::rig::realtime_ns());
       rt_.housekeeping();
@@ -174,6 +182,7 @@ class PlantService {
   }
 
   void report() {
+    hil::rig::warn_new_rejections(intake_.rejections(), "the last accepted valve command");
     const auto& s = plant_.safe();
     const std::uint64_t missed = s.missed_total();
     if (missed != reported_missed_) {
@@ -196,8 +205,9 @@ class PlantService {
   hil_idl::RoadSample road_idl_;
   hil_idl::SensorFrame frame_idl_;
   hil_idl::ValveCommand cmd_idl_;
-  hil::ValveCommand last_cmd_;
-  bool have_cmd_ = false;
+  tr::SampleMeta cmd_meta_;
+  hil::ValveCommand cmd_;
+  hil::rig::CommandIntake intake_;
   std::uint64_t late_ = 0;
   std::uint64_t reported_missed_ = 0;
 };

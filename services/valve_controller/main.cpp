@@ -32,7 +32,9 @@ class ValveService {
         mode_(rt.scenario().controller.mode),
         state_r_(rt.reader<Topic::plant_state>()),
         demand_r_(rt.reader<Topic::force_demand>()),
-        command_w_(rt.writer<Topic::valve_command>()) {
+        command_w_(rt.writer<Topic::valve_command>()),
+        state_(shell_.frame_window()),
+        demand_(shell_.frame_window()) {
     const auto& c = rt.scenario().controller;
     if (c.uses_cascade()) {
       valve_ = hil::control::make_valve_law(c.control.valve);
@@ -57,11 +59,11 @@ class ValveService {
   void take_inputs() noexcept {
     while (state_r_.take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      state_.offer(state_in_, shell_.cursor(), shell_.join());
+      shell_.offer(state_, state_in_, reject_, "plant_state");
     }
     while (demand_r_.take(demand_idl_)) {
       tr::from_idl(demand_idl_, demand_in_);
-      demand_.offer(demand_in_, shell_.cursor(), shell_.join());
+      shell_.offer(demand_, demand_in_, reject_, "force_demand");
     }
   }
 

@@ -2,12 +2,12 @@
 # services are fork/exec'ed from the build's bin directory, each test on its
 # own DDS domain (150..199) so ctest -j can run them side by side.
 hil_add_gtest(NAME test_rig_unit
-  SOURCES test_rig_unit.cpp
+  SOURCES test_rig_unit.cpp test_inputs.cpp
   LIBS hil_rig
   LABELS "unit")
 
 hil_add_gtest(NAME test_rig_integration
-  SOURCES test_lockstep.cpp test_qos.cpp test_realtime.cpp test_bad_samples.cpp test_cli.cpp
+  SOURCES test_lockstep.cpp test_qos.cpp test_realtime.cpp test_bad_samples.cpp test_cli.cpp test_forged_inputs.cpp
   LIBS hil_rig hil_fuzzy
   LABELS "integration;dds")
 target_compile_definitions(test_rig_integration PRIVATE HIL_BIN_DIR="$<TARGET_FILE_DIR:hil-plant>")

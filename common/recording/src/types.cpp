@@ -174,6 +174,10 @@ void walk_fields(const hil_idl::Health& s, FieldSink& f) {
   f.i64("compute_max_ns", s.compute_max_ns());
   f.f64("cpu_percent", s.cpu_percent());
   f.u64("rss_bytes", s.rss_bytes());
+  f.begin_array("rejected_by_reason", s.rejected_by_reason().size(), false);
+  for (const auto c : s.rejected_by_reason()) f.u64("", c);
+  f.end_array();
+  f.u64("last_rejection", s.last_rejection());
 }
 
 std::uint64_t frame_of(const hil_idl::FrameStamp& s) { return s.frame_seq(); }

@@ -30,12 +30,14 @@ void ControllerShell::report() {
     spdlog::warn("refused {} gain set(s) in total: {}", guard_.rejected_count(), guard_.last_rejection_message());
     reported_gain_rejects_ = guard_.rejected_count();
   }
-  if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_ || gains_timeouts_ != reported_timeouts_) {
-    spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped, {} steps without the "
-                 "expected gains (totals)",
-                 join_.stale, join_.skipped, gains_timeouts_);
+  if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_ || join_.future != reported_future_ ||
+      gains_timeouts_ != reported_timeouts_) {
+    spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped, {} beyond the frame window "
+                 "of {} (rejected), {} steps without the expected gains (totals)",
+                 join_.stale, join_.skipped, join_.future, frame_window(), gains_timeouts_);
     reported_stale_ = join_.stale;
     reported_skipped_ = join_.skipped;
+    reported_future_ = join_.future;
     reported_timeouts_ = gains_timeouts_;
   }
 }

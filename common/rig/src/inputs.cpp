@@ -13,11 +13,14 @@ const char* to_string(InputFault f) noexcept {
     case InputFault::none: return "ok";
     case InputFault::invalid: return "marked invalid by ingest";
     case InputFault::non_finite: return "non-finite value";
+    case InputFault::out_of_range: return "out of range";
+    case InputFault::future_frame: return "frame beyond the window";
+    case InputFault::foreign_writer: return "from a second writer";
   }
   return "?";
 }
 
-std::string describe_totals(const std::array<std::uint64_t, 3>& by_fault) {
+std::string describe_totals(const FaultCounts& by_fault) {
   std::string out;
   for (std::size_t i = 1; i < by_fault.size(); ++i) {
     if (by_fault[i] == 0) continue;
@@ -51,8 +54,9 @@ InputFault check_demand(const ForceDemand& d) noexcept {
   return InputFault::none;
 }
 
-InputFault check_command(const ValveCommand& c) noexcept {
+InputFault check_command(const ValveCommand& c, double i_sv_limit_m) noexcept {
   if (!std::isfinite(c.i_sv_m) || !std::isfinite(c.s_f_nps)) return InputFault::non_finite;
+  if (std::abs(c.i_sv_m) > i_sv_limit_m) return InputFault::out_of_range;
   return InputFault::none;
 }
 

@@ -63,6 +63,7 @@ void read_timing(const config::Section& s, TimingConfig& t) {
   t.depth = s.get_int("depth", t.depth);
   t.observer_depth = s.get_int("observer_depth", t.observer_depth);
   t.status_period_s = s.get_double("status_period_s", t.status_period_s);
+  t.frame_window = s.get_int("frame_window", t.frame_window);
   t.wait_for = read_string_list(s, "wait_for", t.wait_for);
 }
 
@@ -208,6 +209,8 @@ Problems TimingConfig::validate(const std::string& k) const {
           "must be in [1, 100000]");
   require(p, std::isfinite(status_period_s) && status_period_s >= 0.01, k + ".status_period_s", status_period_s,
           "must be >= 0.01 s");
+  require(p, frame_window >= 1 && frame_window <= 1000000, k + ".frame_window", frame_window,
+          "must be in [1, 1e6] frames");
   for (std::size_t i = 0; i < wait_for.size(); ++i) {
     if (wait_for[i].empty() || wait_for[i].size() > 64) {
       p.push_back({k + ".wait_for[" + std::to_string(i) + "]", wait_for[i], "must be a process name of 1..64 characters"});
@@ -301,6 +304,8 @@ RigConfig parse_rig(const YAML::Node& root, const std::string& where, const std:
     rig.domain_id = static_cast<std::uint32_t>(domain);
   }
   rig.transport = read_transport(top, base_dir);
+  rig.timing.frame_window =
+      rig.mode == TimingMode::realtime ? TimingConfig::kRealtimeFrameWindow : TimingConfig::kLockstepFrameWindow;
   read_timing(top.child("timing"), rig.timing);
   read_safe_state(top.child("safe_state"), rig.safe_state);
   read_realtime(top.child("realtime"), rig.realtime);

@@ -30,7 +30,8 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
       cascade_(rig.scenario.controller.uses_cascade()),
       tuned_(rig.scenario.controller.uses_tuner()),
       guard_(rig.scenario.controller.gains),
-      inbox_(guard_, std::size_t{1} << 16) {
+      inbox_(guard_, std::size_t{1} << 16),
+      commands_(rig.scenario.plant.actuator.spool_stroke_m, options_.window) {
   register_type_objects();
   participant_ = std::make_unique<transport::Participant>(rig_.participant(options_.name));
   const std::int32_t d = options_.reader_depth;
@@ -141,6 +142,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const PlantTruth v = transport::from_idl(s);
+      if (truths_ == 0 || v.stamp.frame_seq > newest_truth_) newest_truth_ = v.stamp.frame_seq;
       ++truths_;
       put(v.stamp.frame_seq, kTruth, v, &Partial::truth);
     }
@@ -169,6 +171,10 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const ValveCommand v = transport::from_idl(s);
+      if (commands_.offer(v, meta.writer_guid, newest_truth_) != InputFault::none) {
+        ++counts_.rejected_commands;
+        continue;
+      }
       put(v.stamp.frame_seq, kCommand, v, &Partial::command);
     }
   }
@@ -190,7 +196,10 @@ bool RunCollector::take_all() {
       if (safe != plant_safe_ && s.state() != hil_idl::PROCESS_STARTING) {
         safe_changes_[s.stamp().frame_seq()] = safe;
         plant_safe_ = safe;
-        if (safe) ++safe_entries_;
+        if (safe) {
+          ++safe_entries_;
+          commands_.release_owner();  // as the plant does: a restarted valve controller may take over
+        }
       }
       if (s.state() == hil_idl::PROCESS_STOPPED) plant_finished_ = true;
     }

@@ -353,6 +353,11 @@ void ServiceRuntime::publish_health(std::int64_t now_ns) {
   health_.liveliness_changes(liveliness);
   health_.samples_lost(lost);
   health_.rejected_inputs(stats_.rejected_inputs);
+  static_assert(kInputFaultCount <= hil_idl::HEALTH_MAX_REASONS, "Health carries every InputFault code");
+  auto& by_reason = health_.rejected_by_reason();
+  by_reason.resize(kInputFaultCount);  // allocates once (first Health), then reuses
+  for (std::size_t i = 0; i < kInputFaultCount; ++i) by_reason[i] = stats_.rejected_by_fault[i];
+  health_.last_rejection(static_cast<std::uint32_t>(stats_.last_rejection));
   health_.compute_p50_ns(stats_.compute.percentile(0.50));
   health_.compute_p99_ns(stats_.compute.percentile(0.99));
   health_.compute_max_ns(stats_.compute.max());

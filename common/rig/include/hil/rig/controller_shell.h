@@ -10,7 +10,8 @@
 ///  - in lockstep with a tuner (type1/type2), the GainsGate: step k waits
 ///    (at most timing.gains_timeout_s) for the set the tuner made at k-1;
 ///  - the frame-join bookkeeping (FrameCursor, JoinCounters) into the
-///    process's CycleStats;
+///    process's CycleStats, and where every input enters: offer() (the
+///    frame window of timing.frame_window, a rejection counted per reason);
 ///  - the cyclic loop: take inputs; when frame k is complete and its gains
 ///    are in, step; otherwise wait on every reader (and rig_command);
 ///  - the periodic report of refused gain sets, stale or skipped inputs and
@@ -52,12 +53,28 @@ class ControllerShell {
     return guard_.gains();
   }
 
+  /// timing.frame_window, for the service's InputQueues.
+  std::uint64_t frame_window() const noexcept { return static_cast<std::uint64_t>(rt_.rig().timing.frame_window); }
+
+  /// Where an input sample enters: offered to its queue against the cursor;
+  /// one beyond the frame window is rejected, noted in `log` (as input
+  /// `input`) and counted per reason in the process's CycleStats.
+  template <class Sig, std::size_t N>
+  void offer(InputQueue<Sig, N>& queue, const Sig& v, RejectLog& log, const char* input) noexcept {
+    const InputFault fault = queue.offer(v, cursor_, join_);
+    if (fault == InputFault::none) return;
+    log.input = input;
+    log.note(fault, v.stamp.frame_seq);
+    rt_.stats().reject(fault);
+  }
+
   /// A rejected input of frame k (fault none: nothing): logged in `log`,
-  /// counted in the process's CycleStats as rejected and as a held cycle.
+  /// counted in the process's CycleStats as rejected (per reason) and as a
+  /// held cycle.
   void note_rejection(RejectLog& log, InputFault fault, std::uint64_t k, std::uint32_t reject_mask) noexcept {
     if (fault == InputFault::none) return;
     log.note(fault, k, reject_mask);
-    ++rt_.stats().rejected_inputs;
+    rt_.stats().reject(fault);
     ++rt_.stats().held_cycles;
   }
 
@@ -126,6 +143,7 @@ class ControllerShell {
   std::uint64_t reported_gain_rejects_ = 0;
   std::uint64_t reported_stale_ = 0;
   std::uint64_t reported_skipped_ = 0;
+  std::uint64_t reported_future_ = 0;
   std::uint64_t reported_timeouts_ = 0;
 };
 

@@ -8,8 +8,13 @@
 ///    (older than expected): dropped and counted;
 ///  - skipped: a frame never answered because a newer frame was complete
 ///    first (real-time overrun), or a queue overflowed: counted;
-///  - in lockstep neither happens: the plant publishes frame k+1 only after
-///    the command of frame k, so every frame is answered in order.
+///  - future: a sample of a frame beyond timing.frame_window of the newest
+///    one the queue accepted (FrameWindow, frame_window.h): rejected and
+///    counted, never queued, so it cannot make the genuine frames after it
+///    stale (InputFault::future_frame; ControllerShell::offer reports it);
+///  - in lockstep neither stale nor skipped happens: the plant publishes
+///    frame k+1 only after the command of frame k, so every frame is
+///    answered in order.
 ///
 /// GainsGate: in type1/type2, step k uses the gains the tuner computed from
 /// frame k-1 (hil sim's order). In lockstep a controller waits for that set
@@ -24,6 +29,7 @@
 #include <cstdint>
 
 #include "hil/core/signals.h"
+#include "hil/rig/frame_window.h"
 #include "hil/rig/inputs.h"
 
 namespace hil::rig {
@@ -47,6 +53,7 @@ class FrameCursor {
 struct JoinCounters {
   std::uint64_t stale = 0;
   std::uint64_t skipped = 0;
+  std::uint64_t future = 0;  ///< rejected: beyond the frame window
 };
 
 /// The waiting samples of one input (a hil:: signal struct with a stamp), in
@@ -54,6 +61,12 @@ struct JoinCounters {
 template <class Sig, std::size_t N = 16>
 class InputQueue {
  public:
+  /// No window: every frame is admitted (for tests of the join alone).
+  static constexpr std::uint64_t kNoWindow = ~std::uint64_t{0};
+
+  /// @param frame_window  timing.frame_window [frames] (a service passes the rig's)
+  explicit InputQueue(std::uint64_t frame_window = kNoWindow) noexcept : window_(frame_window) {}
+
   bool empty() const noexcept { return size_ == 0; }
   std::size_t size() const noexcept { return size_; }
   const Sig& at(std::size_t i) const noexcept { return ring_[(head_ + i) % N]; }
@@ -61,13 +74,18 @@ class InputQueue {
   const Sig& front() const noexcept { return at(0); }
   std::uint64_t seq() const noexcept { return seq_at(0); }
 
-  /// Appends `v` unless it is stale: at or before the cursor, or not newer
-  /// than the last waiting sample (a duplicate or out of order).
-  void offer(const Sig& v, const FrameCursor& cursor, JoinCounters& n) noexcept {
+  /// Appends `v` unless it is beyond the frame window (rejected: returns
+  /// InputFault::future_frame) or stale: at or before the cursor, or not
+  /// newer than the last waiting sample (a duplicate or out of order).
+  InputFault offer(const Sig& v, const FrameCursor& cursor, JoinCounters& n) noexcept {
     const std::uint64_t s = v.stamp.frame_seq;
+    if (!window_.admit(s)) {
+      ++n.future;
+      return InputFault::future_frame;
+    }
     if (cursor.stale(s) || (size_ > 0 && s <= seq_at(size_ - 1))) {
       ++n.stale;
-      return;
+      return InputFault::none;
     }
     if (size_ == N) {
       pop();
@@ -75,6 +93,7 @@ class InputQueue {
     }
     ring_[(head_ + size_) % N] = v;
     ++size_;
+    return InputFault::none;
   }
   void pop() noexcept {
     if (size_ == 0) return;
@@ -96,8 +115,10 @@ class InputQueue {
     }
     return false;
   }
+  const FrameWindow& window() const noexcept { return window_; }
 
  private:
+  FrameWindow window_;
   std::array<Sig, N> ring_{};
   std::size_t head_ = 0;
   std::size_t size_ = 0;

@@ -20,20 +20,33 @@
 
 namespace hil::rig {
 
+/// Why an input was rejected. The numeric value is the reason code of
+/// Health::rejected_by_reason / Health::last_rejection (idl/Health.idl):
+/// append new reasons, never renumber.
 enum class InputFault : std::uint8_t {
   none = 0,
-  invalid,     ///< PlantState::valid == false (ingest rejected the frame)
-  non_finite,  ///< a NaN or infinite field
+  invalid = 1,         ///< PlantState::valid == false (ingest rejected the frame)
+  non_finite = 2,      ///< a NaN or infinite field
+  out_of_range = 3,    ///< finite but outside its documented range (e.g. |i_sv| > the spool stroke)
+  future_frame = 4,    ///< frame_seq beyond timing.frame_window of the expected frame (frame_window.h)
+  foreign_writer = 5,  ///< from a second writer of a topic that has one (the plant's valve commands)
 };
+/// Reason codes 0..kInputFaultCount-1 (Health carries this many).
+inline constexpr std::size_t kInputFaultCount = 6;
+using FaultCounts = std::array<std::uint64_t, kInputFaultCount>;
 const char* to_string(InputFault f) noexcept;
 
 /// "3 marked invalid by ingest, 1 non-finite value" (allocates: for reports).
-std::string describe_totals(const std::array<std::uint64_t, 3>& by_fault);
+std::string describe_totals(const FaultCounts& by_fault);
 
 /// Real-time safe checks.
 InputFault check_state(const PlantState& s) noexcept;
 InputFault check_demand(const ForceDemand& d) noexcept;
-InputFault check_command(const ValveCommand& c) noexcept;
+/// A valve command as the plant receives it: i_sv_m and s_f_nps finite
+/// (non_finite), |i_sv_m| <= i_sv_limit_m (out_of_range; the plant passes
+/// its actuator.spool_stroke: a genuine valve loop clips to i_sv_limit_m,
+/// which validation keeps within the stroke). NaN limit: no range check.
+InputFault check_command(const ValveCommand& c, double i_sv_limit_m) noexcept;
 
 /// The last rejection of one input, counted in the cyclic step and
 /// reported (allocating, logging) outside it.
@@ -44,7 +57,7 @@ struct RejectLog {
   std::uint64_t last_seq = 0;   ///< frame of the last rejection
   InputFault last_fault = InputFault::none;
   std::uint32_t last_mask = 0;  ///< PlantState::reject_mask of the last rejection
-  std::array<std::uint64_t, 3> by_fault{};  ///< rejections per InputFault
+  FaultCounts by_fault{};       ///< rejections per InputFault
 
   void note(InputFault f, std::uint64_t seq, std::uint32_t mask = 0) noexcept {
     ++count;

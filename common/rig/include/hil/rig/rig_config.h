@@ -30,6 +30,8 @@
 ///       observer_depth: 1024   # observers > 0: the data topics' writers keep this many samples (readers keep
 ///                              # their depth), so a sample an observer lost in transport is sent again
 ///       status_period_s: 0.5   # RigStatus + Health period
+///       frame_window: 2        # [1, 1e6] frames; default 2 in lockstep, 50 in realtime: an input claiming a
+///                              # frame more than this beyond the expected one is rejected (frame_window.h)
 ///       wait_for: [ingest, force_controller, valve_controller, tuner]  # the plant starts when these are ready
 ///     qos:                     # per topic, on top of the defaults of topics.h (only the keys given change)
 ///       plant_state: {depth: 4, deadline_s: 0.003}
@@ -81,6 +83,15 @@ struct TimingConfig {
   /// wants the newest samples, not a backlog (RigConfig::writer_qos_of).
   std::int32_t observer_depth = 1024;
   double status_period_s = 0.5;
+  /// Default of frame_window per mode: lockstep answers every frame in
+  /// order (nothing genuine is ever more than one frame ahead); in real
+  /// time a stalled process or an overwritten KEEP_LAST history skips
+  /// frames (50 = 50 ms at 1 kHz; longer jumps resynchronise, frame_window.h).
+  static constexpr std::int32_t kLockstepFrameWindow = 2;
+  static constexpr std::int32_t kRealtimeFrameWindow = 50;
+  /// An input whose frame is more than this many frames beyond the one its
+  /// receiver expects is rejected (InputFault::future_frame) [frames, 1..1e6].
+  std::int32_t frame_window = kLockstepFrameWindow;
   std::vector<std::string> wait_for{"ingest", "force_controller", "valve_controller", "tuner"};
 
   Problems validate(const std::string& prefix = "timing") const;

@@ -20,6 +20,12 @@
 ///   safe_state 1 from the frame at which the plant reported PROCESS_SAFE_STATE
 ///              (RigStatus of `plant_name`) until it reported another state.
 ///
+/// Valve commands enter through a CommandIntake as at the plant (finite,
+/// within the spool stroke, within `window` frames of the newest plant
+/// truth, from the writer that owns the topic; the owner is released when
+/// the plant reports its safe state): a forged or second writer's command
+/// never reaches a row (counted in CollectorCounts::rejected_commands).
+///
 /// A row still missing a part when a frame `window` frames newer is complete
 /// is counted incomplete and dropped (never handed on half-filled); so are
 /// the frames still missing at finish().
@@ -50,6 +56,7 @@
 
 #include "hil/control/gains.h"
 #include "hil/metrics/ride_metrics.h"
+#include "hil/rig/command_intake.h"
 #include "hil/rig/inputs.h"
 #include "hil/rig/rig_config.h"
 #include "hil/rig/topic_types.h"
@@ -66,6 +73,7 @@ struct CollectorCounts {
   std::uint64_t late_samples = 0;     ///< samples of frames already handed on or given up
   std::uint64_t gains_sets = 0;       ///< gain sets received
   std::uint64_t samples = 0;          ///< every sample taken
+  std::uint64_t rejected_commands = 0;  ///< valve commands the intake refused (forged, a second writer)
 };
 
 class RunCollector {
@@ -175,6 +183,8 @@ class RunCollector {
   bool finished_ = false;
   bool announced_ = false;
   std::uint64_t truths_ = 0;  ///< plant truth samples taken (the plant is stepping)
+  std::uint64_t newest_truth_ = 0;  ///< frame of the newest plant truth (the plant's clock as seen here)
+  CommandIntake commands_;
   std::chrono::steady_clock::time_point last_announce_{};
   CollectorCounts counts_;
 };

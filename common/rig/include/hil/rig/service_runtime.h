@@ -18,7 +18,7 @@
 ///  - supervision: RigCommand stop/shutdown ends running(); housekeeping()
 ///    publishes RigStatus (on change and every timing.status_period_s) and
 ///    Health (cycle count, deadline misses per topic from the transport
-///    counters, rejected inputs, compute time p50/p99/max per cycle, CPU and
+///    counters, rejected inputs in total and per reason code, compute time p50/p99/max per cycle, CPU and
 ///    RSS from /proc/self) and runs the service's reporters (rate-limited
 ///    logging of rejected inputs).
 ///
@@ -48,6 +48,7 @@
 #include <utility>
 #include <vector>
 
+#include "hil/rig/inputs.h"
 #include "hil/rig/rig_config.h"
 #include "hil/rig/stats.h"
 #include "hil/rig/topic_types.h"
@@ -59,12 +60,22 @@ namespace hil::rig {
 struct CycleStats {
   std::uint64_t cycles = 0;          ///< steps computed
   FrameStamp last{};                 ///< frame of the last step
-  std::uint64_t rejected_inputs = 0; ///< invalid / non-finite inputs (the step held its output)
+  std::uint64_t rejected_inputs = 0; ///< inputs rejected (invalid, non-finite, out of range, beyond the frame window, ...)
+  FaultCounts rejected_by_fault{};   ///< the same per reason (InputFault code), for Health::rejected_by_reason
+  InputFault last_rejection = InputFault::none;  ///< reason of the last rejected input (Health::last_rejection)
   std::uint64_t stale_inputs = 0;    ///< inputs older than expected (dropped)
   std::uint64_t skipped_frames = 0;  ///< frames never answered because a newer one came first
   std::uint64_t held_cycles = 0;     ///< steps run on a held input (zero-order hold)
   std::uint64_t missed = 0;          ///< plant: commands that did not arrive in time
   LatencyHistogram compute;          ///< compute time per step [ns] since the last Health
+
+  /// One input rejected for `f` (none: nothing): counted in total and per reason.
+  void reject(InputFault f) noexcept {
+    if (f == InputFault::none) return;
+    ++rejected_inputs;
+    ++rejected_by_fault[static_cast<std::size_t>(f) % kInputFaultCount];
+    last_rejection = f;
+  }
 };
 
 class ServiceRuntime {
