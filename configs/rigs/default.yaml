@@ -36,6 +36,8 @@ timing:
   depth: 8                # KEEP_LAST depth of the data topics
   observer_depth: 1024    # with observers: what the data topics' writers keep, so an observer's loss is repaired
   status_period_s: 0.5    # RigStatus + Health period of every process
+  # frame_window: 2       # an input claiming a frame more than this beyond the expected one is rejected
+                          # (default 2 in lockstep, 50 in realtime; timeouts and periods are at most 3600 s)
   wait_for: [ingest, force_controller, valve_controller, tuner]
 
 # Per-topic QoS on top of the defaults (only the keys given change):

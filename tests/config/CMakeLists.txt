@@ -1,1 +1,1 @@
-hil_add_gtest(NAME test_config SOURCES test_scenario.cpp LIBS hil_config)
+hil_add_gtest(NAME test_config SOURCES test_scenario.cpp test_config_bounds.cpp LIBS hil_config)

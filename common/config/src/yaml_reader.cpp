@@ -29,7 +29,42 @@ std::string scalar_text(const YAML::Node& n) {
   return "null";
 }
 
+std::string key_text(const YAML::Node& k) { return k.IsScalar() ? k.Scalar() : "<" + scalar_text(k) + " key>"; }
+
+/// Every key that appears twice in one map, anywhere in `n` (yaml-cpp keeps
+/// each pair of a mapping but looks up only the first: the second would be
+/// silently ignored).
+void find_duplicate_keys(const YAML::Node& n, const std::string& path, Problems& out) {
+  if (n.IsMap()) {
+    std::vector<std::pair<std::string, int>> seen;  // key, line (1-based)
+    for (const auto& kv : n) {
+      const std::string key = key_text(kv.first);
+      const std::string full = path.empty() ? key : path + "." + key;
+      const int line = kv.first.Mark().line + 1;
+      bool dup = false;
+      for (const auto& [k, first_line] : seen) {
+        if (k != key) continue;
+        out.push_back({full, scalar_text(kv.second),
+                       "duplicate key at line " + std::to_string(line) + " (first at line " +
+                           std::to_string(first_line) + "); every key may appear once per map"});
+        dup = true;
+        break;
+      }
+      if (!dup) seen.emplace_back(key, line);
+      find_duplicate_keys(kv.second, full, out);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) find_duplicate_keys(n[i], path + "[" + std::to_string(i) + "]", out);
+  }
+}
+
 }  // namespace
+
+void check_duplicate_keys(const YAML::Node& root, const std::string& where) {
+  Problems problems;
+  find_duplicate_keys(root, "", problems);
+  throw_if_any(problems, where);
+}
 
 void apply_override(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -44,6 +79,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw ConfigError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }
+  check_duplicate_keys(parsed, "--set " + key);
   const auto parts = split_dots(key);
   for (const auto& p : parts) {
     if (p.empty()) throw ConfigError("--set " + assignment + ": empty component in key '" + key + "'");
@@ -71,6 +107,7 @@ YAML::Node load_yaml_file(const std::string& path) {
     YAML::Node n = YAML::LoadFile(path);
     if (!n) n = YAML::Node(YAML::NodeType::Map);
     if (!n.IsMap()) throw ConfigError(path + ": top level must be a map of keys");
+    check_duplicate_keys(n, path);
     return n;
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);

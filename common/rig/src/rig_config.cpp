@@ -197,18 +197,20 @@ std::string_view to_string(RestartPolicy p) noexcept { return p == RestartPolicy
 Problems TimingConfig::validate(const std::string& k) const {
   Problems p;
   require(p, observers >= 0 && observers <= 64, k + ".observers", observers, "must be in [0, 64]");
-  require(p, std::isfinite(match_timeout_s) && match_timeout_s > 0.0, k + ".match_timeout_s", match_timeout_s, "must be > 0 s");
-  require(p, std::isfinite(command_timeout_s) && command_timeout_s > 0.0, k + ".command_timeout_s", command_timeout_s,
-          "must be > 0 s");
-  require(p, std::isfinite(gains_timeout_s) && gains_timeout_s > 0.0, k + ".gains_timeout_s", gains_timeout_s,
-          "must be > 0 s");
+  // Upper bounds: beyond an hour a timeout is a typo (1e12 s would overflow the ns clocks).
+  require(p, std::isfinite(match_timeout_s) && match_timeout_s > 0.0 && match_timeout_s <= kMaxTimeoutS,
+          k + ".match_timeout_s", match_timeout_s, "must be in (0, 3600] s");
+  require(p, std::isfinite(command_timeout_s) && command_timeout_s > 0.0 && command_timeout_s <= kMaxTimeoutS,
+          k + ".command_timeout_s", command_timeout_s, "must be in (0, 3600] s");
+  require(p, std::isfinite(gains_timeout_s) && gains_timeout_s > 0.0 && gains_timeout_s <= kMaxTimeoutS,
+          k + ".gains_timeout_s", gains_timeout_s, "must be in (0, 3600] s");
   require(p, std::isfinite(lease_s) && lease_s >= 0.01 && lease_s < 1e6, k + ".lease_s", lease_s,
           "must be in [0.01, 1e6) s");
   require(p, depth >= 1 && depth <= 100000, k + ".depth", depth, "must be in [1, 100000]");
   require(p, observer_depth >= 1 && observer_depth <= 100000, k + ".observer_depth", observer_depth,
           "must be in [1, 100000]");
-  require(p, std::isfinite(status_period_s) && status_period_s >= 0.01, k + ".status_period_s", status_period_s,
-          "must be >= 0.01 s");
+  require(p, std::isfinite(status_period_s) && status_period_s >= 0.01 && status_period_s <= kMaxTimeoutS,
+          k + ".status_period_s", status_period_s, "must be in [0.01, 3600] s");
   require(p, frame_window >= 1 && frame_window <= 1000000, k + ".frame_window", frame_window,
           "must be in [1, 1e6] frames");
   for (std::size_t i = 0; i < wait_for.size(); ++i) {

@@ -22,8 +22,14 @@ namespace hil::config {
 /// creating maps as needed. @throws ConfigError on a malformed override.
 void apply_override(YAML::Node& root, const std::string& assignment);
 
-/// Loads a YAML file. @throws ConfigError naming the file on I/O or syntax errors.
+/// Loads a YAML file. @throws ConfigError naming the file on I/O or syntax
+/// errors, and on a key that appears twice in one map (every duplicate at
+/// once, each with its dotted key and line: yaml-cpp itself would silently
+/// keep the first). Scenario and rig files (processes: included) load here.
 YAML::Node load_yaml_file(const std::string& path);
+
+/// Throws ConfigError (prefixed by `where`) if any map in `root` has a key twice.
+void check_duplicate_keys(const YAML::Node& root, const std::string& where);
 
 class YamlReader;
 

@@ -22,14 +22,14 @@
 ///     timing:
 ///       observers: 0           # passive readers (hil launch --out, recorder): every writer waits for them,
 ///                              # and the plant for as many RigStatus RUNNING "observer ..." (RunCollector sends one)
-///       match_timeout_s: 30    # start: how long a process waits for its peers
-///       command_timeout_s: 1.0 # lockstep: the plant's wait for command k (a timeout is a miss)
-///       gains_timeout_s: 0.5   # lockstep, type1/type2: a controller's wait for the gains of k-1
+///       match_timeout_s: 30    # (0, 3600] s; start: how long a process waits for its peers
+///       command_timeout_s: 1.0 # (0, 3600] s; lockstep: the plant's wait for command k (a timeout is a miss)
+///       gains_timeout_s: 0.5   # (0, 3600] s; lockstep, type1/type2: a controller's wait for the gains of k-1
 ///       lease_s: 2.0           # liveliness lease of every topic
 ///       depth: 8               # KEEP_LAST depth of the data topics
 ///       observer_depth: 1024   # observers > 0: the data topics' writers keep this many samples (readers keep
 ///                              # their depth), so a sample an observer lost in transport is sent again
-///       status_period_s: 0.5   # RigStatus + Health period
+///       status_period_s: 0.5   # [0.01, 3600] s; RigStatus + Health period
 ///       frame_window: 2        # [1, 1e6] frames; default 2 in lockstep, 50 in realtime: an input claiming a
 ///                              # frame more than this beyond the expected one is rejected (frame_window.h)
 ///       wait_for: [ingest, force_controller, valve_controller, tuner]  # the plant starts when these are ready
@@ -69,6 +69,9 @@
 namespace hil::rig {
 
 struct TimingConfig {
+  /// Largest timeout or period accepted [s] (1e12 s is a typo, and overflows the ns clocks).
+  static constexpr double kMaxTimeoutS = 3600.0;
+
   std::int32_t observers = 0;
   double match_timeout_s = 30.0;
   double command_timeout_s = 1.0;
