@@ -3,6 +3,13 @@
 //
 //   hil sim --config configs/scenarios/paper_road1.yaml --out run.csv --metrics m.json
 //   hil sim --config a.yaml --config b.yaml --sweep controller.mode=passive,fixed --out-dir out/
+//
+// A run that diverges (a non-finite plant state: the step, time and state
+// component are logged as an error) stops there with its CSV rows and
+// metrics so far ("outcome": "diverged" in the metrics); the other runs
+// still run.
+// Exit codes: 0 every run completed; 1 a run diverged; 2 configuration or
+// command-line error; 130 stopped by SIGINT/SIGTERM between runs.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -52,6 +59,9 @@ std::string sanitize(std::string s) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"hil sim: run scenarios in one process (no DDS): the golden reference and the fast path for sweeps"};
+  cli.footer(
+      "Exit codes: 0 completed; 1 a run diverged (non-finite plant state; CSV and metrics up to it); 2 configuration "
+      "or command-line error; 130 stopped by a signal between runs.");
   std::vector<std::string> configs;
   std::vector<std::string> overrides;
   std::vector<std::string> sweeps;
@@ -105,6 +115,7 @@ int main(int argc, char** argv) {
 
     std::vector<hil::sim::LabelledSummary> summaries;
     nlohmann::json all = nlohmann::json::array();
+    bool diverged = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (hil::app::stop_requested()) break;
       const auto& sc = scenarios[i];
@@ -123,7 +134,11 @@ int main(int argc, char** argv) {
           [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); });
       if (csv) {
         csv->close();
-        spdlog::info("  wrote {}", csv_path);
+        spdlog::info("  wrote {} ({} rows)", csv_path, result.steps);
+      }
+      if (result.outcome == hil::sim::SimOutcome::diverged) {
+        diverged = true;
+        spdlog::error("  {}: {}", label, result.error);
       }
       spdlog::info("  {} steps in {:.3f} s wall ({:.0f}x real time); {} frames rejected, {} gain sets rejected",
                    result.steps, result.wall_time_s, result.real_time_factor(), result.rejected_frames,
@@ -134,6 +149,9 @@ int main(int argc, char** argv) {
       j["scenario"] = sc.source;
       j["controller_mode"] = hil::config::to_string(sc.controller.mode);
       j["steps"] = result.steps;
+      j["steps_expected"] = result.steps_expected;
+      j["outcome"] = hil::sim::to_string(result.outcome);
+      if (!result.error.empty()) j["error"] = result.error;
       j["real_time_factor"] = result.real_time_factor();
       if (!csv_path.empty()) j["csv"] = csv_path;
       all.push_back(j);
@@ -143,7 +161,8 @@ int main(int argc, char** argv) {
       hil::sim::write_json_file(metrics_path, all.size() == 1 ? all[0] : all);
       spdlog::info("wrote {}", metrics_path);
     }
-    return hil::app::stop_requested() ? 130 : 0;
+    if (hil::app::stop_requested()) return 130;
+    return diverged ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "hil sim: error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
     return 2;

@@ -1,6 +1,7 @@
 #include "hil/sim/simulator.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace hil::sim {
 
@@ -25,6 +26,14 @@ void add_row(metrics::RideMetrics& m, const RunRow& row, double static_tyre_load
   m.add(s);
 }
 
+const char* to_string(SimOutcome o) noexcept {
+  switch (o) {
+    case SimOutcome::completed: return "completed";
+    case SimOutcome::diverged: return "diverged";
+  }
+  return "?";
+}
+
 Simulator::Simulator(const config::Scenario& scenario)
     : scenario_(scenario),
       road_(road::make_road(scenario.road)),
@@ -34,6 +43,7 @@ Simulator::Simulator(const config::Scenario& scenario)
       stack_(scenario) {}
 
 SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
+  SimResult r;
   const auto wall_start = std::chrono::steady_clock::now();
   const config::SimParams& sim = scenario_.sim;
   const double dt = sim.period_s();
@@ -49,7 +59,8 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
   auto last_progress = wall_start;
   const auto progress_every = std::chrono::duration<double>(sim.progress_interval_s);
 
-  for (std::size_t k = 0; k < n; ++k) {
+  std::size_t k = 0;
+  for (; k < n; ++k) {
     // Time from the step index, never accumulated: identical in every process.
     const double t = static_cast<double>(k) * dt;
     const FrameStamp stamp{k, static_cast<std::int64_t>(std::llround(t * 1e9))};
@@ -69,6 +80,17 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
     add_row(metrics, row, static_load);
     if (sink) sink(row);
     plant_.advance_to(applied, static_cast<double>(k + 1) * dt);
+    if (const Eigen::Index bad = model::first_non_finite(plant_.state()); bad >= 0) [[unlikely]] {
+      r.outcome = SimOutcome::diverged;
+      std::ostringstream os;
+      os.precision(9);
+      os << "plant state diverged at step " << k + 1 << " (t = " << static_cast<double>(k + 1) * dt
+         << " s): " << model::plant_state_name(bad) << " = " << plant_.state()[bad] << " (after applying i_sv = "
+         << applied << " m over step " << k << "; rows 0.." << k << " are finite)";
+      r.error = os.str();
+      ++k;  // row k was handed on
+      break;
+    }
 
     if (progress && sim.progress_interval_s > 0.0) {
       const auto now = std::chrono::steady_clock::now();
@@ -79,9 +101,9 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
     }
   }
 
-  SimResult r;
-  r.steps = n;
-  r.sim_time_s = static_cast<double>(n) * dt;
+  r.steps = k;
+  r.steps_expected = n;
+  r.sim_time_s = static_cast<double>(k) * dt;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.metrics = metrics.summary();
   r.rejected_frames = ingest_.counters().rejected_frames;

@@ -47,6 +47,24 @@ enum PlantIndex : Eigen::Index {
   kZs = 0, kDzs, kZu, kDzu, kFa, kXsp, kZrf, kDzrf,
 };
 
+/// The name of state component `i` with its unit ("z_s_m", ... "dz_rf_mps"), for messages.
+inline const char* plant_state_name(Eigen::Index i) noexcept {
+  static constexpr const char* kNames[] = {"z_s_m", "dz_s_mps", "z_u_m", "dz_u_mps",
+                                           "f_a_n", "x_sp_m",   "z_rf_m", "dz_rf_mps"};
+  return i >= 0 && i < 8 ? kNames[i] : "?";
+}
+
+/// The first state component that is NaN or infinite, or -1 if all are
+/// finite (a diverged integration: the caller stops and says which one).
+/// Real-time safe.
+inline Eigen::Index first_non_finite(const PlantVector& x) noexcept {
+  if (x.allFinite()) return -1;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) return i;
+  }
+  return -1;
+}
+
 /// Road input the mechanics see after the optional filter.
 struct EffectiveRoad {
   double z_r_m;

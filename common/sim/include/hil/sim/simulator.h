@@ -9,11 +9,20 @@
 ///   state_k  = ingest(frame_k)                out_k   = control stack(state_k)
 ///   plant.advance(i_sv applied, 1/rate)       row_k   = (truth_k, state_k, out_k)
 /// The applied command is out_{k−d} for sim.command_delay_steps = d (0 = ideal).
+///
+/// A run ends early, with what it has (rows 0..steps-1 handed to the sink,
+/// metrics over them), reported in SimResult::outcome:
+///  - diverged: the plant state after an advance is not finite (a stiff or
+///    unstable parameter set, explicit RK4 beyond its stability limit). The
+///    run stops at the first such state; SimResult::error names the step,
+///    the time and the state component ("plant state diverged at step 12
+///    (t = 0.012 s): z_u_m = nan"). Rows are finite up to there.
 
 #include <chrono>
 #include <deque>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "hil/config/scenario.h"
 #include "hil/ingest/ingest.h"
@@ -32,8 +41,14 @@ metrics::MetricsParams metrics_params_for(const config::Scenario& scenario);
 /// Adds one row to a metrics accumulator (shared by sim, rig and bag export).
 void add_row(metrics::RideMetrics& metrics, const RunRow& row, double static_tyre_load_n);
 
+enum class SimOutcome : std::uint8_t { completed, diverged };
+const char* to_string(SimOutcome o) noexcept;
+
 struct SimResult {
-  std::size_t steps = 0;
+  SimOutcome outcome = SimOutcome::completed;
+  std::string error;            ///< diverged: the step, time and state component
+  std::size_t steps = 0;        ///< rows handed on (the scenario's step count when completed)
+  std::size_t steps_expected = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   metrics::RideSummary metrics;
@@ -51,7 +66,8 @@ class Simulator {
   /// @throws ConfigError / std::invalid_argument on an invalid scenario.
   explicit Simulator(const config::Scenario& scenario);
 
-  /// Runs the whole scenario, calling `sink` per row (may be empty).
+  /// Runs the whole scenario, calling `sink` per row (may be empty), until
+  /// it completes or diverges (see the file comment).
   SimResult run(const RowSink& sink = {}, const Progress& progress = {});
 
   const config::Scenario& scenario() const { return scenario_; }
