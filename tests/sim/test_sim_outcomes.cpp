@@ -1,6 +1,7 @@
 // A run that cannot complete says so: a diverging plant stops the simulator
-// at the first non-finite state with the step, time and state component;
-// the rows handed on are every row up to there, and all finite.
+// at the first non-finite state with the step, time and state component; a
+// stop request ends it before the next control step. Either way the rows
+// handed on are every row up to there, and all finite.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -52,6 +53,23 @@ TEST(SimOutcome, DivergenceStopsAtTheFirstNonFiniteStateNamingStepTimeAndCompone
   // The same scenario with the default tyre completes.
   const auto ok = config::load_scenario(scenario("paper_road1"), {"duration=2"});
   EXPECT_EQ(Simulator(ok).run().outcome, SimOutcome::completed);
+}
+
+std::size_t g_polls = 0;
+bool stop_after_100_polls() { return ++g_polls > 100; }
+
+TEST(SimOutcome, AStopRequestEndsTheRunBeforeTheNextControlStep) {
+  const auto sc = config::load_scenario(scenario("paper_road1"), {"duration=10"});
+  Simulator sim(sc);
+  std::vector<RunRow> rows;
+  g_polls = 0;
+  const SimResult r = sim.run([&](const RunRow& row) { rows.push_back(row); }, {}, &stop_after_100_polls);
+  EXPECT_EQ(r.outcome, SimOutcome::interrupted);
+  EXPECT_EQ(rows.size(), 100U) << "polled before every step: the 101st poll stops before step 100";
+  EXPECT_EQ(r.steps, 100U);
+  EXPECT_EQ(r.steps_expected, 10000U);
+  EXPECT_DOUBLE_EQ(r.sim_time_s, 0.1);
+  EXPECT_EQ(r.metrics.samples, 100U);
 }
 
 }  // namespace

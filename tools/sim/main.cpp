@@ -7,12 +7,16 @@
 // A run that diverges (a non-finite plant state: the step, time and state
 // component are logged as an error) stops there with its CSV rows and
 // metrics so far ("outcome": "diverged" in the metrics); the other runs
-// still run.
+// still run. SIGINT/SIGTERM stop the current run before its next control
+// step: its CSV is closed with every row complete, its metrics say
+// "outcome": "interrupted", and no further run starts.
 // Exit codes: 0 every run completed; 1 a run diverged; 2 configuration or
-// command-line error; 130 stopped by SIGINT/SIGTERM between runs.
+// command-line error; 128 + N stopped by signal N (130 Ctrl-C, 143 SIGTERM),
+// as hil launch.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -61,7 +65,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"hil sim: run scenarios in one process (no DDS): the golden reference and the fast path for sweeps"};
   cli.footer(
       "Exit codes: 0 completed; 1 a run diverged (non-finite plant state; CSV and metrics up to it); 2 configuration "
-      "or command-line error; 130 stopped by a signal between runs.");
+      "or command-line error; 128+N stopped by signal N (130: Ctrl-C, 143: SIGTERM; CSV and metrics up to the stop).");
   std::vector<std::string> configs;
   std::vector<std::string> overrides;
   std::vector<std::string> sweeps;
@@ -131,7 +135,8 @@ int main(int argc, char** argv) {
           [&](const hil::sim::RunRow& row) {
             if (csv) csv->write(row);
           },
-          [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); });
+          [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); },
+          &hil::app::stop_requested);
       if (csv) {
         csv->close();
         spdlog::info("  wrote {} ({} rows)", csv_path, result.steps);
@@ -139,6 +144,9 @@ int main(int argc, char** argv) {
       if (result.outcome == hil::sim::SimOutcome::diverged) {
         diverged = true;
         spdlog::error("  {}: {}", label, result.error);
+      } else if (result.outcome == hil::sim::SimOutcome::interrupted) {
+        spdlog::warn("  {}: interrupted by signal {} after {} of {} steps", label, hil::app::stop_signal(),
+                     result.steps, result.steps_expected);
       }
       spdlog::info("  {} steps in {:.3f} s wall ({:.0f}x real time); {} frames rejected, {} gain sets rejected",
                    result.steps, result.wall_time_s, result.real_time_factor(), result.rejected_frames,
@@ -161,7 +169,7 @@ int main(int argc, char** argv) {
       hil::sim::write_json_file(metrics_path, all.size() == 1 ? all[0] : all);
       spdlog::info("wrote {}", metrics_path);
     }
-    if (hil::app::stop_requested()) return 130;
+    if (hil::app::stop_requested()) return 128 + (hil::app::stop_signal() != 0 ? hil::app::stop_signal() : SIGINT);
     return diverged ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "hil sim: error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");

@@ -29,6 +29,7 @@ void add_row(metrics::RideMetrics& m, const RunRow& row, double static_tyre_load
 const char* to_string(SimOutcome o) noexcept {
   switch (o) {
     case SimOutcome::completed: return "completed";
+    case SimOutcome::interrupted: return "interrupted";
     case SimOutcome::diverged: return "diverged";
   }
   return "?";
@@ -42,7 +43,7 @@ Simulator::Simulator(const config::Scenario& scenario)
       ingest_(scenario.ingest),
       stack_(scenario) {}
 
-SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
+SimResult Simulator::run(const RowSink& sink, const Progress& progress, StopCheck stop) {
   SimResult r;
   const auto wall_start = std::chrono::steady_clock::now();
   const config::SimParams& sim = scenario_.sim;
@@ -61,6 +62,10 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress) {
 
   std::size_t k = 0;
   for (; k < n; ++k) {
+    if (stop != nullptr && stop()) {
+      r.outcome = SimOutcome::interrupted;
+      break;
+    }
     // Time from the step index, never accumulated: identical in every process.
     const double t = static_cast<double>(k) * dt;
     const FrameStamp stamp{k, static_cast<std::int64_t>(std::llround(t * 1e9))};

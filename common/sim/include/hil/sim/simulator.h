@@ -11,12 +11,13 @@
 /// The applied command is out_{k−d} for sim.command_delay_steps = d (0 = ideal).
 ///
 /// A run ends early, with what it has (rows 0..steps-1 handed to the sink,
-/// metrics over them), reported in SimResult::outcome:
+/// metrics over them), in two cases, both reported in SimResult::outcome:
 ///  - diverged: the plant state after an advance is not finite (a stiff or
 ///    unstable parameter set, explicit RK4 beyond its stability limit). The
 ///    run stops at the first such state; SimResult::error names the step,
 ///    the time and the state component ("plant state diverged at step 12
 ///    (t = 0.012 s): z_u_m = nan"). Rows are finite up to there.
+///  - interrupted: `stop` (checked before every control step) returned true.
 
 #include <chrono>
 #include <deque>
@@ -41,7 +42,7 @@ metrics::MetricsParams metrics_params_for(const config::Scenario& scenario);
 /// Adds one row to a metrics accumulator (shared by sim, rig and bag export).
 void add_row(metrics::RideMetrics& metrics, const RunRow& row, double static_tyre_load_n);
 
-enum class SimOutcome : std::uint8_t { completed, diverged };
+enum class SimOutcome : std::uint8_t { completed, interrupted, diverged };
 const char* to_string(SimOutcome o) noexcept;
 
 struct SimResult {
@@ -62,13 +63,15 @@ class Simulator {
  public:
   using RowSink = std::function<void(const RunRow&)>;
   using Progress = std::function<void(double sim_t_s, double fraction)>;
+  /// Polled before every control step (e.g. hil::app::stop_requested); true ends the run.
+  using StopCheck = bool (*)();
 
   /// @throws ConfigError / std::invalid_argument on an invalid scenario.
   explicit Simulator(const config::Scenario& scenario);
 
   /// Runs the whole scenario, calling `sink` per row (may be empty), until
-  /// it completes or diverges (see the file comment).
-  SimResult run(const RowSink& sink = {}, const Progress& progress = {});
+  /// it completes, diverges or `stop` returns true (see the file comment).
+  SimResult run(const RowSink& sink = {}, const Progress& progress = {}, StopCheck stop = nullptr);
 
   const config::Scenario& scenario() const { return scenario_; }
 
