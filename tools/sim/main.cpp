@@ -3,9 +3,20 @@
 //
 //   hil sim --config configs/scenarios/paper_road1.yaml --out run.csv --metrics m.json
 //   hil sim --config a.yaml --config b.yaml --sweep controller.mode=passive,fixed --out-dir out/
+//
+// A run that diverges (a non-finite plant state: the step, time and state
+// component are logged as an error) stops there with its CSV rows and
+// metrics so far ("outcome": "diverged" in the metrics); the other runs
+// still run. SIGINT/SIGTERM stop the current run before its next control
+// step: its CSV is closed with every row complete, its metrics say
+// "outcome": "interrupted", and no further run starts.
+// Exit codes: 0 every run completed; 1 a run diverged; 2 configuration or
+// command-line error; 128 + N stopped by signal N (130 Ctrl-C, 143 SIGTERM),
+// as hil launch.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -52,6 +63,9 @@ std::string sanitize(std::string s) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"hil sim: run scenarios in one process (no DDS): the golden reference and the fast path for sweeps"};
+  cli.footer(
+      "Exit codes: 0 completed; 1 a run diverged (non-finite plant state; CSV and metrics up to it); 2 configuration "
+      "or command-line error; 128+N stopped by signal N (130: Ctrl-C, 143: SIGTERM; CSV and metrics up to the stop).");
   std::vector<std::string> configs;
   std::vector<std::string> overrides;
   std::vector<std::string> sweeps;
@@ -105,6 +119,7 @@ int main(int argc, char** argv) {
 
     std::vector<hil::sim::LabelledSummary> summaries;
     nlohmann::json all = nlohmann::json::array();
+    bool diverged = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (hil::app::stop_requested()) break;
       const auto& sc = scenarios[i];
@@ -121,10 +136,18 @@ int main(int argc, char** argv) {
           [&](const hil::sim::RunRow& row) {
             if (csv) csv->write(row);
           },
-          [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); });
+          [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); },
+          &hil::app::stop_requested);
       if (csv) {
         csv->close();
-        spdlog::info("  wrote {}", csv_path);
+        spdlog::info("  wrote {} ({} rows)", csv_path, result.steps);
+      }
+      if (result.outcome == hil::sim::SimOutcome::diverged) {
+        diverged = true;
+        spdlog::error("  {}: {}", label, result.error);
+      } else if (result.outcome == hil::sim::SimOutcome::interrupted) {
+        spdlog::warn("  {}: interrupted by signal {} after {} of {} steps", label, hil::app::stop_signal(),
+                     result.steps, result.steps_expected);
       }
       spdlog::info("  {} steps in {:.3f} s wall ({:.0f}x real time); {} frames rejected, {} gain sets rejected",
                    result.steps, result.wall_time_s, result.real_time_factor(), result.rejected_frames,
@@ -135,6 +158,9 @@ int main(int argc, char** argv) {
       j["scenario"] = sc.source;
       j["controller_mode"] = hil::config::to_string(sc.controller.mode);
       j["steps"] = result.steps;
+      j["steps_expected"] = result.steps_expected;
+      j["outcome"] = hil::sim::to_string(result.outcome);
+      if (!result.error.empty()) j["error"] = result.error;
       j["real_time_factor"] = result.real_time_factor();
       j["valve"] = hil::sim::valve_json(sc.plant);
       if (!csv_path.empty()) j["csv"] = csv_path;
@@ -145,7 +171,8 @@ int main(int argc, char** argv) {
       hil::sim::write_json_file(metrics_path, all.size() == 1 ? all[0] : all);
       spdlog::info("wrote {}", metrics_path);
     }
-    return hil::app::stop_requested() ? 130 : 0;
+    if (hil::app::stop_requested()) return 128 + (hil::app::stop_signal() != 0 ? hil::app::stop_signal() : SIGINT);
+    return diverged ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "hil sim: error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
     return 2;

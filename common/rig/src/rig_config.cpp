@@ -63,6 +63,7 @@ void read_timing(const config::Section& s, TimingConfig& t) {
   t.depth = s.get_int("depth", t.depth);
   t.observer_depth = s.get_int("observer_depth", t.observer_depth);
   t.status_period_s = s.get_double("status_period_s", t.status_period_s);
+  t.frame_window = s.get_int("frame_window", t.frame_window);
   t.wait_for = read_string_list(s, "wait_for", t.wait_for);
 }
 
@@ -196,18 +197,22 @@ std::string_view to_string(RestartPolicy p) noexcept { return p == RestartPolicy
 Problems TimingConfig::validate(const std::string& k) const {
   Problems p;
   require(p, observers >= 0 && observers <= 64, k + ".observers", observers, "must be in [0, 64]");
-  require(p, std::isfinite(match_timeout_s) && match_timeout_s > 0.0, k + ".match_timeout_s", match_timeout_s, "must be > 0 s");
-  require(p, std::isfinite(command_timeout_s) && command_timeout_s > 0.0, k + ".command_timeout_s", command_timeout_s,
-          "must be > 0 s");
-  require(p, std::isfinite(gains_timeout_s) && gains_timeout_s > 0.0, k + ".gains_timeout_s", gains_timeout_s,
-          "must be > 0 s");
+  // Upper bounds: beyond an hour a timeout is a typo (1e12 s would overflow the ns clocks).
+  require(p, std::isfinite(match_timeout_s) && match_timeout_s > 0.0 && match_timeout_s <= kMaxTimeoutS,
+          k + ".match_timeout_s", match_timeout_s, "must be in (0, 3600] s");
+  require(p, std::isfinite(command_timeout_s) && command_timeout_s > 0.0 && command_timeout_s <= kMaxTimeoutS,
+          k + ".command_timeout_s", command_timeout_s, "must be in (0, 3600] s");
+  require(p, std::isfinite(gains_timeout_s) && gains_timeout_s > 0.0 && gains_timeout_s <= kMaxTimeoutS,
+          k + ".gains_timeout_s", gains_timeout_s, "must be in (0, 3600] s");
   require(p, std::isfinite(lease_s) && lease_s >= 0.01 && lease_s < 1e6, k + ".lease_s", lease_s,
           "must be in [0.01, 1e6) s");
   require(p, depth >= 1 && depth <= 100000, k + ".depth", depth, "must be in [1, 100000]");
   require(p, observer_depth >= 1 && observer_depth <= 100000, k + ".observer_depth", observer_depth,
           "must be in [1, 100000]");
-  require(p, std::isfinite(status_period_s) && status_period_s >= 0.01, k + ".status_period_s", status_period_s,
-          "must be >= 0.01 s");
+  require(p, std::isfinite(status_period_s) && status_period_s >= 0.01 && status_period_s <= kMaxTimeoutS,
+          k + ".status_period_s", status_period_s, "must be in [0.01, 3600] s");
+  require(p, frame_window >= 1 && frame_window <= 1000000, k + ".frame_window", frame_window,
+          "must be in [1, 1e6] frames");
   for (std::size_t i = 0; i < wait_for.size(); ++i) {
     if (wait_for[i].empty() || wait_for[i].size() > 64) {
       p.push_back({k + ".wait_for[" + std::to_string(i) + "]", wait_for[i], "must be a process name of 1..64 characters"});
@@ -301,6 +306,8 @@ RigConfig parse_rig(const YAML::Node& root, const std::string& where, const std:
     rig.domain_id = static_cast<std::uint32_t>(domain);
   }
   rig.transport = read_transport(top, base_dir);
+  rig.timing.frame_window =
+      rig.mode == TimingMode::realtime ? TimingConfig::kRealtimeFrameWindow : TimingConfig::kLockstepFrameWindow;
   read_timing(top.child("timing"), rig.timing);
   read_safe_state(top.child("safe_state"), rig.safe_state);
   read_realtime(top.child("realtime"), rig.realtime);
