@@ -121,7 +121,10 @@ TEST(Launch, OnFailureRestartsUpToMax) {
       dir, "  flaky: {executable: /bin/sh, args: [-c, 'test -f " + marker + " || { touch " + marker +
                "; exit 3; }'], restart: on_failure, max_restarts: 2}\n");
   const auto ok = run({bin("hil-launch"), rig.string(), "--set", "domain_id=203", "--no-collect"}, dir / "ok.log");
-  EXPECT_EQ(ok.code, 0) << ok.output;
+  // It ran to the end, but not as configured: degraded, with the reason (verdict.h).
+  EXPECT_EQ(ok.code, 3) << ok.output;
+  EXPECT_NE(ok.output.find("result: degraded"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("1 process restart"), std::string::npos) << ok.output;
   EXPECT_NE(ok.output.find("flaky failed (exit 3): restart 1/2"), std::string::npos) << ok.output;
   EXPECT_NE(ok.output.find("restarted flaky"), std::string::npos) << ok.output;
 

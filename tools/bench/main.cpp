@@ -378,7 +378,9 @@ int main(int argc, char** argv) {
     args.insert(args.end(), rig_sets.begin(), rig_sets.end());
     const int rc = run(args, work / "rig_realtime.log", true);
     const auto j = read_json(js);
-    if (rc != 0 || !j || !j->contains("loop_latency_us")) {
+    // A degraded run (exit 3: a safe state, frames without a row on a loaded
+    // machine) is still a measurement; its result is in the launcher's JSON.
+    if ((rc != 0 && rc != 3) || !j || !j->contains("loop_latency_us")) {
       ++failures;
       std::cout << "  the real-time rig run failed (exit " << rc << "):\n" << tail(work / "rig_realtime.log");
     } else {

@@ -38,6 +38,7 @@
 #include "hil/recording/record_config.h"
 #include "hil/rig/rig.h"
 #include "hil/sim/report.h"
+#include "verdict.h"
 #include "observer.h"
 #include "hil/transport/shm_sweep.h"
 #include "supervisor.h"
@@ -156,7 +157,9 @@ int main(int argc, char** argv) {
                                    std::string(hil::app::kLogLevels) + " (also forwarded to every rig process)");
   cli.footer(
       "Exit codes: 0 ok; 1 a process failed or did not stop, or a lockstep run is incomplete;\n"
-      "2 configuration error; 128+N stopped by signal N (130: Ctrl-C).");
+      "2 configuration error; 3 degraded: the run ended, but a process restarted, the plant's safe\n"
+      "state was entered, input samples were rejected or real-time frames have no row (listed);\n"
+      "128+N stopped by signal N (130: Ctrl-C).");
   CLI11_PARSE(cli, argc, argv);
 
   hil::rig::RigConfig rig;
@@ -584,19 +587,24 @@ int main(int argc, char** argv) {
       out << "\n";
     }
   }
-  int rc = 0;
-  std::string result = "ok";
-  if (interrupted) {
-    rc = 128 + stop_sig;
-    result = "interrupted";
-  } else if (!failures.empty()) {
-    rc = 1;
-    result = "failed";
-  }
+  // The result from what happened (verdict.h): not "ok" after restarts, a
+  // safe state, rejected inputs or frames without a row.
+  hil::launch::RunFacts facts;
+  facts.interrupted = interrupted;
+  facts.stop_signal = stop_sig;
+  facts.failures = failures;
+  for (const auto& c : sup.children()) facts.restarts += c.restarts;
+  facts.safe_state_entries = safe_entries;
+  for (const auto& [name, r] : reports) facts.rejected_inputs += r.seen ? r.last.rejected_inputs() : 0;
+  facts.incomplete_rows = collect && rig.mode == hil::rig::TimingMode::realtime ? counts.incomplete_rows : 0;
+  const hil::launch::RunVerdict verdict = hil::launch::judge_run(facts);
+  int rc = verdict.exit_code;
+  const std::string result(hil::launch::to_string(verdict.result));
   out << "result: " << result;
   if (interrupted) out << " (" << end_reason << ", exit code " << rc << ")";
+  if (verdict.result == hil::launch::RunResult::degraded) out << " (exit code " << rc << ")";
   out << "\n";
-  for (const auto& f : failures) out << "  " << f << "\n";
+  for (const auto& f : verdict.reasons) out << "  " << f << "\n";
   std::cout << out.str() << std::flush;
   for (const auto& f : failures) std::cerr << "hil launch: " << f << "\n";
 
@@ -633,6 +641,7 @@ int main(int argc, char** argv) {
       j["shm_removed"] = removed;
       j["result"] = result;
       j["failures"] = failures;
+      j["result_reasons"] = verdict.reasons;
       hil::sim::write_json_file(metrics_path, j);
       spdlog::info("wrote {}", metrics_path);
     } catch (const std::exception& e) {
