@@ -13,6 +13,10 @@
 // out-of-stroke command, one for a frame beyond timing.frame_window of the
 // expected one, or one of a second writer is rejected (counted per reason on
 // Health, logged once per status period) and never applied.
+// A non-finite plant state after a step (the integration diverged) ends the
+// run at once: logged as an error naming the step, time and state
+// component, RigStatus STOPPED with that detail, a shutdown "plant
+// diverged" to every process, exit code 1 (like hil sim).
 // Either: safe_state.max_missed_commands consecutive misses -> safe state
 // (valve at safe_i_sv_m for hold_s, then passive), left after
 // safe_state.resume_after fresh commands. After sim.step_count() steps a
@@ -23,6 +27,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <string>
 
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
@@ -60,6 +65,16 @@ class PlantService {
     spdlog::info("every peer ready: {} {} steps at {} Hz", hil::rig::to_string(rt_.rig().mode), plant_.step_count(),
                  rt_.scenario().sim.rate_hz);
     const bool done = rt_.rig().mode == hil::rig::TimingMode::lockstep ? lockstep() : realtime();
+    if (diverged_at_ > 0) {
+      const Eigen::Index bad = plant_.non_finite_component();
+      const std::string why = fmt::format("plant state diverged at step {} (t = {} s): {} = {}", diverged_at_,
+                                          static_cast<double>(diverged_at_) * plant_.period_s(),
+                                          hil::model::plant_state_name(bad), plant_.stepping_plant().state()[bad]);
+      spdlog::error("{}; stopping the rig", why);
+      rt_.set_state(hil_idl::PROCESS_STOPPED, why.c_str());
+      rt_.broadcast_shutdown("plant diverged");
+      return 1;
+    }
     if (done) {
       spdlog::info("finished {} steps: {} commands missed, {} late, safe state entered {} times", plant_.step_count(),
                    plant_.safe().missed_total(), late_, plant_.safe().safe_entries());
@@ -87,13 +102,13 @@ class PlantService {
   void finish_step(std::uint64_t k, bool fresh, std::int64_t t0_ns) noexcept {
     const hil::rig::SafeMode before = plant_.mode();
     plant_.advance(fresh, intake_.latest().i_sv_m);
+    if (plant_.non_finite_component() >= 0) [[unlikely]] diverged_at_ = k + 1;  // the loops stop here
     auto& st = rt_.stats();
     ++st.cycles;
     st.last = truth_.stamp;
     if (!fresh) ++st.missed;
     st.held_cycles = plant_.safe().held_cycles();
     st.compute.record(hil::rig::monotonic_ns() - t0_ns);
-    (void)k;
     if (plant_.mode() != before) {
       switch (plant_.mode()) {
         case hil::rig::SafeMode::hold:
@@ -154,6 +169,7 @@ class PlantService {
         }
       }
       finish_step(k, fresh, hil::rig::monotonic_ns() - compute);
+      if (diverged_at_ > 0) return false;
       rt_.housekeeping();
     }
     return rt_.running();
@@ -175,6 +191,7 @@ class PlantService {
       take_commands(k - 1);
       const bool fresh = intake_.have() && intake_.latest().stamp.frame_seq == k - 1;
       finish_step(k - 1, fresh, t0);
+      if (diverged_at_ > 0) return false;
       if (k < n) publish(k, hil::rig::realtime_ns());
       rt_.housekeeping();
     }
@@ -209,6 +226,7 @@ class PlantService {
   hil::ValveCommand cmd_;
   hil::rig::CommandIntake intake_;
   std::uint64_t late_ = 0;
+  std::uint64_t diverged_at_ = 0;  ///< the step whose state is not finite (0: none)
   std::uint64_t reported_missed_ = 0;
 };
 

@@ -52,6 +52,11 @@ class RigPlant {
   const SafeStateMachine& safe() const noexcept { return safe_; }
   SafeMode mode() const noexcept { return safe_.mode(); }
   const model::QuarterCarPlant& active_plant() const noexcept { return active_; }
+  /// The plant that integrates now (active, or its passive twin in the safe state).
+  const model::QuarterCarPlant& stepping_plant() const noexcept { return on_passive_ ? passive_ : active_; }
+  /// The first non-finite component of the stepping plant's state, or -1
+  /// (model::first_non_finite): the plant diverged; real-time safe.
+  Eigen::Index non_finite_component() const noexcept { return model::first_non_finite(stepping_plant().state()); }
 
  private:
   model::QuarterCarPlant& current() noexcept { return on_passive_ ? passive_ : active_; }
