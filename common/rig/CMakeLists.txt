@@ -1,13 +1,11 @@
 # hil_rig: what every rig service (and hil launch) shares: the rig file
 # loader, the topic/QoS table, the service runtime (CLI, logging, stop,
-# participant, real-time set-up, RigStatus/Health), the plant's physics with
-# its safe state, input checks, and the RunCollector that joins a rig's
+# participant, real-time set-up, RigStatus/Health), input checks, and the
+# RunCollector that joins a rig's
 # topics back into hil sim's run rows.
 add_library(hil_rig
   src/topics.cpp
   src/rig_config.cpp
-  src/safe_state.cpp
-  src/rig_plant.cpp
   src/stats.cpp
   src/inputs.cpp
   src/command_intake.cpp

@@ -1,10 +1,13 @@
-# The rig-step composition shared by `hil sim` and the services, the
-# monolithic simulator, and run CSV I/O.
+# The rig-step composition shared by `hil sim` and the services (the plant
+# side, PlantStep, with its safe state; the control stack), the monolithic
+# simulator, and run CSV I/O.
 add_library(hil_sim
   src/run_row.cpp
   src/run_csv.cpp
   src/open_loop_table.cpp
   src/tuner_stage.cpp
+  src/safe_state.cpp
+  src/plant_step.cpp
   src/control_stack.cpp
   src/simulator.cpp
   src/report.cpp)

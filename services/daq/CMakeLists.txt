@@ -1,6 +1,6 @@
 # The rig's data-acquisition unit (DAQ): its UDP protocol (deploy/daq-protocol.md)
 # as a small library, shared by both ends of the link, and hil-daq-standin, a
-# stand-in unit that runs the simulated plant (hil::rig::RigPlant) behind it.
+# stand-in unit that runs the simulated plant (hil::sim::PlantStep) behind it.
 # hil-bridge (services/bridge) is the rig's end of the link.
 add_library(hil_daq_protocol src/protocol.cpp src/udp.cpp)
 hil_target_defaults(hil_daq_protocol)

@@ -1,5 +1,5 @@
 // hil-daq-standin: a stand-in for the rig's data-acquisition unit. It runs
-// the simulated plant (hil::rig::RigPlant: the road, QuarterCarPlant and
+// the simulated plant (hil::sim::PlantStep: the road, QuarterCarPlant and
 // SensorModel of `hil sim` and hil-plant, with the same safe state) behind
 // the DAQ's UDP protocol (deploy/daq-protocol.md) instead of DDS, so the
 // rig can be run exactly as it would be with real hardware: hil-bridge maps
@@ -36,7 +36,7 @@
 #include "hil/daq/udp.h"
 #include "hil/rig/realtime.h"
 #include "hil/rig/rig_config.h"
-#include "hil/rig/rig_plant.h"
+#include "hil/sim/plant_step.h"
 #include "hil/rig/stats.h"
 
 namespace {
@@ -182,12 +182,12 @@ class Standin {
   }
 
   void finish_step(bool fresh) noexcept {
-    const hil::rig::SafeMode before = plant_.mode();
+    const hil::sim::SafeMode before = plant_.mode();
     plant_.advance(fresh, cmd_i_sv_m_);
     ++steps_;
-    const hil::rig::SafeMode after = plant_.mode();
+    const hil::sim::SafeMode after = plant_.mode();
     if (after != before) {
-      state_ = after == hil::rig::SafeMode::normal ? hil::daq::DaqState::running : hil::daq::DaqState::safe_state;
+      state_ = after == hil::sim::SafeMode::normal ? hil::daq::DaqState::running : hil::daq::DaqState::safe_state;
       send_status(state_);
     } else if (monotonic_ns() - last_status_ns_ > 500'000'000) {
       send_status(state_);
@@ -228,7 +228,7 @@ class Standin {
   hil::daq::UdpSocket& sock_;
   bool send_truth_;
   bool lockstep_;
-  hil::rig::RigPlant plant_;
+  hil::sim::PlantStep plant_;
   hil::PlantTruth truth_;
   hil::RoadSample road_;
   hil::SensorFrame frame_;

@@ -1,5 +1,5 @@
 // hil-plant: the road, the quarter car, the servo valve and the actuator
-// (hil::rig::RigPlant: the QuarterCarPlant, road and SensorModel `hil sim`
+// (hil::sim::PlantStep: the QuarterCarPlant, road and SensorModel `hil sim`
 // composes). Publishes hil/plant_truth, hil/road_sample and hil/sensor_frame
 // for every step and applies hil/valve_command.
 //
@@ -30,6 +30,7 @@
 #include <string>
 
 #include "hil/rig/rig.h"
+#include "hil/sim/plant_step.h"
 #include "hil/transport/convert.h"
 
 namespace {
@@ -100,7 +101,7 @@ class PlantService {
 
   /// Ends step k: the safe-state decision, the plant's advance, the stats.
   void finish_step(std::uint64_t k, bool fresh, std::int64_t t0_ns) noexcept {
-    const hil::rig::SafeMode before = plant_.mode();
+    const hil::sim::SafeMode before = plant_.mode();
     plant_.advance(fresh, intake_.latest().i_sv_m, intake_.latest().bypass_cmd);
     if (plant_.non_finite_component() >= 0) [[unlikely]] diverged_at_ = k + 1;  // the loops stop here
     auto& st = rt_.stats();
@@ -111,14 +112,14 @@ class PlantService {
     st.compute.record(hil::rig::monotonic_ns() - t0_ns);
     if (plant_.mode() != before) {
       switch (plant_.mode()) {
-        case hil::rig::SafeMode::hold:
+        case hil::sim::SafeMode::hold:
           intake_.release_owner();  // the owner went quiet: a restarted valve controller may take over
           rt_.set_state(hil_idl::PROCESS_SAFE_STATE, "safe state: no fresh valve command; valve at safe_i_sv_m");
           break;
-        case hil::rig::SafeMode::passive:
+        case hil::sim::SafeMode::passive:
           rt_.set_state(hil_idl::PROCESS_SAFE_STATE, "safe state: actuator disabled (passive)");
           break;
-        case hil::rig::SafeMode::normal:
+        case hil::sim::SafeMode::normal:
           rt_.set_state(hil_idl::PROCESS_RUNNING, "fresh commands again: safe state left");
           break;
       }
@@ -204,13 +205,13 @@ class PlantService {
     const std::uint64_t missed = s.missed_total();
     if (missed != reported_missed_) {
       spdlog::warn("{} valve commands missed since the last report ({} in total, {} late; mode {}, {} consecutive)",
-                   missed - reported_missed_, missed, late_, hil::rig::to_string(s.mode()), s.consecutive_misses());
+                   missed - reported_missed_, missed, late_, hil::sim::to_string(s.mode()), s.consecutive_misses());
       reported_missed_ = missed;
     }
   }
 
   ServiceRuntime& rt_;
-  hil::rig::RigPlant plant_;
+  hil::sim::PlantStep plant_;
   tr::Writer<hil_idl::SensorFrame>& frame_w_;
   tr::Writer<hil_idl::PlantTruth>& truth_w_;
   tr::Writer<hil_idl::RoadSample>& road_w_;

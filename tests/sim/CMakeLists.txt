@@ -1,4 +1,4 @@
-hil_add_gtest(NAME test_sim SOURCES test_simulator.cpp test_sim_outcomes.cpp LIBS hil_sim)
+hil_add_gtest(NAME test_sim SOURCES test_simulator.cpp test_sim_outcomes.cpp test_plant_step.cpp LIBS hil_sim)
 
 # hil sim as a process (its exit codes, its stop on a signal).
 hil_add_gtest(NAME test_sim_cli SOURCES test_sim_cli.cpp LIBS nlohmann_json::nlohmann_json)

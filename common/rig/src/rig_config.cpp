@@ -67,7 +67,7 @@ void read_timing(const config::Section& s, TimingConfig& t) {
   t.wait_for = read_string_list(s, "wait_for", t.wait_for);
 }
 
-void read_safe_state(const config::Section& s, SafeStateConfig& c) {
+void read_safe_state(const config::Section& s, sim::SafeStateConfig& c) {
   c.max_missed_commands = s.get_int("max_missed_commands", c.max_missed_commands);
   c.safe_i_sv_m = s.get_double("safe_i_sv_m", c.safe_i_sv_m);
   c.hold_s = s.get_double("hold_s", c.hold_s);
@@ -218,17 +218,6 @@ Problems TimingConfig::validate(const std::string& k) const {
       p.push_back({k + ".wait_for[" + std::to_string(i) + "]", wait_for[i], "must be a process name of 1..64 characters"});
     }
   }
-  return p;
-}
-
-Problems SafeStateConfig::validate(double spool_stroke_m, const std::string& k) const {
-  Problems p;
-  require(p, max_missed_commands >= 1 && max_missed_commands <= 1000000, k + ".max_missed_commands",
-          max_missed_commands, "must be in [1, 1e6]");
-  require(p, std::isfinite(safe_i_sv_m) && std::abs(safe_i_sv_m) <= spool_stroke_m, k + ".safe_i_sv_m", safe_i_sv_m,
-          "must be finite and within the spool stroke (actuator.spool_stroke = " + num(spool_stroke_m) + " m)");
-  require(p, std::isfinite(hold_s) && hold_s >= 0.0 && hold_s <= 3600.0, k + ".hold_s", hold_s, "must be in [0, 3600] s");
-  require(p, resume_after >= 1 && resume_after <= 1000000, k + ".resume_after", resume_after, "must be in [1, 1e6]");
   return p;
 }
 

@@ -37,9 +37,7 @@ const char* to_string(SimOutcome o) noexcept {
 
 Simulator::Simulator(const config::Scenario& scenario)
     : scenario_(scenario),
-      road_(road::make_road(scenario.road)),
-      plant_(scenario.plant, *road_),
-      sensors_(scenario.sensors),
+      plant_(scenario, SafeStateConfig{}),
       ingest_(scenario.ingest),
       stack_(scenario) {}
 
@@ -49,7 +47,7 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress, StopChec
   const config::SimParams& sim = scenario_.sim;
   const double dt = sim.period_s();
   const std::size_t n = sim.step_count();
-  plant_.reset(0.0);
+  plant_.reset();
   ingest_.reset();
   stack_.reset();
   metrics::RideMetrics metrics(metrics_params_for(scenario_));
@@ -72,9 +70,9 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress, StopChec
     // Time from the step index, never accumulated: identical in every process.
     const double t = static_cast<double>(k) * dt;
     const FrameStamp stamp{k, static_cast<std::int64_t>(std::llround(t * 1e9))};
-    PlantTruth truth = plant_.truth();
-    truth.stamp = stamp;
-    const SensorFrame frame = sensors_.sample(truth, stamp);
+    PlantTruth truth;
+    SensorFrame frame;
+    plant_.sample(k, stamp.frame_stamp_ns, truth, frame);
     const PlantState state = ingest_.process(frame);
     const ControlOutput out = stack_.step(state);
 
@@ -87,14 +85,15 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress, StopChec
     const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
     add_row(metrics, row, static_load);
     if (sink) sink(row);
-    plant_.set_bypass_command(applied.bypass_cmd);
-    plant_.advance_to(applied.i_sv_m, static_cast<double>(k + 1) * dt);
-    if (const Eigen::Index bad = model::first_non_finite(plant_.state()); bad >= 0) [[unlikely]] {
+    // Every command is fresh here (the safe state cannot engage): the same
+    // step as the plant service's in a lockstep rig.
+    plant_.advance(true, applied.i_sv_m, applied.bypass_cmd);
+    if (const Eigen::Index bad = plant_.non_finite_component(); bad >= 0) [[unlikely]] {
       r.outcome = SimOutcome::diverged;
       std::ostringstream os;
       os.precision(9);
       os << "plant state diverged at step " << k + 1 << " (t = " << static_cast<double>(k + 1) * dt
-         << " s): " << model::plant_state_name(bad) << " = " << plant_.state()[bad] << " (after applying i_sv = "
+         << " s): " << model::plant_state_name(bad) << " = " << plant_.stepping_plant().state()[bad] << " (after applying i_sv = "
          << applied.i_sv_m << " m over step " << k << "; rows 0.." << k << " are finite)";
       r.error = os.str();
       ++k;  // row k was handed on

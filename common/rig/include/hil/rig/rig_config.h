@@ -63,6 +63,7 @@
 #include "hil/config/scenario.h"
 #include "hil/core/problems.h"
 #include "hil/rig/topics.h"
+#include "hil/sim/safe_state.h"
 #include "hil/transport/participant.h"
 #include "hil/transport/qos.h"
 
@@ -100,16 +101,6 @@ struct TimingConfig {
   Problems validate(const std::string& prefix = "timing") const;
 };
 
-/// The plant's reaction to missing commands (see safe_state.h).
-struct SafeStateConfig {
-  int max_missed_commands = 10;
-  double safe_i_sv_m = 0.0;
-  double hold_s = 0.5;
-  int resume_after = 3;
-
-  /// @param spool_stroke_m  |safe_i_sv_m| must not exceed it
-  Problems validate(double spool_stroke_m, const std::string& prefix = "safe_state") const;
-};
 
 struct RealtimeConfig {
   int sched_fifo_priority = 0;  ///< the cyclic thread; 0: normal scheduling
@@ -152,7 +143,7 @@ struct RigConfig {
   std::uint32_t domain_id = 0;
   transport::ParticipantConfig transport;  ///< domain_id / name are set per process by participant()
   TimingConfig timing;
-  SafeStateConfig safe_state;
+  sim::SafeStateConfig safe_state;
   RealtimeConfig realtime;
   std::vector<ProcessConfig> processes;
   YAML::Node record;      ///< the `record:` block as written (null if absent)

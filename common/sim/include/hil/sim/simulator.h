@@ -8,6 +8,7 @@
 ///   truth_k  = plant state at t_k             frame_k = sensors(truth_k)
 ///   state_k  = ingest(frame_k)                out_k   = control stack(state_k)
 ///   plant.advance(i_sv applied, 1/rate)       row_k   = (truth_k, state_k, out_k)
+/// with the plant side a PlantStep (plant_step.h), the plant service's own step.
 /// The applied command is out_{k−d} for sim.command_delay_steps = d (0 = ideal).
 ///
 /// A run ends early, with what it has (rows 0..steps-1 handed to the sink,
@@ -32,6 +33,7 @@
 #include "hil/model/sensor_model.h"
 #include "hil/road/road.h"
 #include "hil/sim/control_stack.h"
+#include "hil/sim/plant_step.h"
 #include "hil/sim/run_row.h"
 
 namespace hil::sim {
@@ -77,9 +79,7 @@ class Simulator {
 
  private:
   config::Scenario scenario_;
-  std::unique_ptr<road::Road> road_;
-  model::QuarterCarPlant plant_;
-  model::SensorModel sensors_;
+  PlantStep plant_;  ///< road, plant, sensors and safe state: the plant service's step
   ingest::Ingest ingest_;
   ControlStack stack_;
 };

@@ -1,16 +1,16 @@
-#include "hil/rig/rig_plant.h"
+#include "hil/sim/plant_step.h"
 
 #include <cmath>
 
-namespace hil::rig {
+namespace hil::sim {
 
-model::PlantParams RigPlant::passive_params(const model::PlantParams& p) {
+model::PlantParams PlantStep::passive_params(const model::PlantParams& p) {
   model::PlantParams q = p;
   q.actuator_active = false;
   return q;
 }
 
-RigPlant::RigPlant(const config::Scenario& sc, const SafeStateConfig& safe)
+PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
     : road_(road::make_road(sc.road)),
       active_(sc.plant, *road_),
       passive_(passive_params(sc.plant), *road_),
@@ -23,14 +23,27 @@ RigPlant::RigPlant(const config::Scenario& sc, const SafeStateConfig& safe)
   passive_.reset(0.0);
 }
 
-void RigPlant::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
-                      SensorFrame& frame) noexcept {
+void PlantStep::reset() noexcept {
+  active_.reset(0.0);
+  passive_.reset(0.0);
+  safe_.reset();
+  on_passive_ = false;
+  k_ = 0;
+}
+
+void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, SensorFrame& frame) noexcept {
   k_ = k;
-  const double t = static_cast<double>(k) * dt_;
   const FrameStamp stamp{k, stamp_ns};
   truth = current().truth();
   truth.stamp = stamp;
   frame = sensors_.sample(truth, stamp);
+}
+
+void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
+                       SensorFrame& frame) noexcept {
+  sample(k, stamp_ns, truth, frame);
+  const double t = static_cast<double>(k) * dt_;
+  const FrameStamp stamp{k, stamp_ns};
   const road::RoadPoint rp = road_->sample(t);
   road.stamp = stamp;
   road.t_s = t;
@@ -38,7 +51,7 @@ void RigPlant::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth,
   road.dz_r_mps = rp.dz_r_mps;
 }
 
-double RigPlant::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept {
+double PlantStep::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept {
   const double t = static_cast<double>(k_) * dt_;
   const SafeDecision d = safe_.step(fresh, i_sv_m, t);
   if (bypass_physical_) {
@@ -65,4 +78,4 @@ double RigPlant::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept 
   return d.i_sv_m;
 }
 
-}  // namespace hil::rig
+}  // namespace hil::sim

@@ -1,12 +1,14 @@
 #pragma once
-/// @file rig_plant.h
-/// The plant process's physics, without DDS: the scenario's road, the
-/// QuarterCarPlant and SensorModel (the very objects `hil sim` composes), and
-/// the safe state. The plant service maps topics to these calls.
+/// @file plant_step.h
+/// The plant side of a control step, without DDS: the scenario's road, the
+/// QuarterCarPlant, the SensorModel and the safe state. `hil sim` (Simulator)
+/// and the plant service (services/plant, and the DAQ stand-in) run this very
+/// object, so a lockstep rig and `hil sim` take the same step, safe state
+/// included; the services only map topics to these calls.
 ///
 /// Step k (t_k = k / rate, from the index, never accumulated):
-///   sample(k, stamp_ns)        truth_k = plant.truth(), road_k, frame_k = sensors(truth_k)
-///   advance(fresh, i_sv)       the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
+///   sample(k, stamp_ns)            truth_k = plant.truth(), road_k, frame_k = sensors(truth_k)
+///   advance(fresh, i_sv, bypass)   the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
 ///
 /// The safe state's "actuator disabled" opens the actuator's bypass
 /// (BypassParams: a physical valve across the piston, within 2 % of the
@@ -25,22 +27,27 @@
 #include "hil/core/signals.h"
 #include "hil/model/quarter_car_plant.h"
 #include "hil/model/sensor_model.h"
-#include "hil/rig/safe_state.h"
 #include "hil/road/road.h"
+#include "hil/sim/safe_state.h"
 
-namespace hil::rig {
+namespace hil::sim {
 
-class RigPlant {
+class PlantStep {
  public:
   /// @throws ConfigError / std::invalid_argument on an invalid scenario
-  RigPlant(const config::Scenario& scenario, const SafeStateConfig& safe);
-  RigPlant(const RigPlant&) = delete;
-  RigPlant& operator=(const RigPlant&) = delete;
+  PlantStep(const config::Scenario& scenario, const SafeStateConfig& safe);
+  PlantStep(const PlantStep&) = delete;
+  PlantStep& operator=(const PlantStep&) = delete;
 
   /// Step k's outputs (before its command). `stamp_ns`: the frame stamp
   /// (lockstep: llround(t_k * 1e9); real-time: the wall clock).
   void sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,
               SensorFrame& frame) noexcept;
+  /// The same without the road sample (hil sim has no road topic).
+  void sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, SensorFrame& frame) noexcept;
+
+  /// Back to step 0: plant at rest, safe state normal.
+  void reset() noexcept;
 
   /// Ends step k: `fresh` = the command for frame k arrived (values i_sv_m,
   /// bypass_cmd; on a miss the last command's, held).
@@ -75,4 +82,4 @@ class RigPlant {
   bool on_passive_ = false;
 };
 
-}  // namespace hil::rig
+}  // namespace hil::sim

@@ -11,18 +11,31 @@
 ///            force (zero-order hold) and is counted.
 ///   hold:    the valve is commanded to safe_i_sv_m (a defined spool
 ///            position, e.g. 0 = closed: the oil column locks the suspension).
-///   passive: the actuator is disabled (the plant's passive twin, f_a -> 0):
-///            a plain spring-damper suspension that needs no controller.
+///   passive: the actuator is disabled (the bypass opened, or without one
+///            the plant's passive twin, f_a -> 0; plant_step.h): a plain
+///            spring-damper suspension that needs no controller.
 ///
 /// "Fresh" means the command answers the frame the plant expects (lockstep:
 /// frame k before advancing from k; real-time: the previous frame at the
 /// tick). Real-time safe: step() does not allocate, log or throw.
 
 #include <cstdint>
+#include <string>
 
-#include "hil/rig/rig_config.h"
+#include "hil/core/problems.h"
 
-namespace hil::rig {
+namespace hil::sim {
+
+/// The plant's reaction to missing commands (the rig file's `safe_state:`).
+struct SafeStateConfig {
+  int max_missed_commands = 10;
+  double safe_i_sv_m = 0.0;
+  double hold_s = 0.5;
+  int resume_after = 3;
+
+  /// @param spool_stroke_m  |safe_i_sv_m| must not exceed it
+  Problems validate(double spool_stroke_m, const std::string& prefix = "safe_state") const;
+};
 
 enum class SafeMode : std::uint8_t { normal, hold, passive };
 const char* to_string(SafeMode m) noexcept;
@@ -66,4 +79,4 @@ class SafeStateMachine {
   std::uint64_t safe_entries_ = 0;
 };
 
-}  // namespace hil::rig
+}  // namespace hil::sim

@@ -1,6 +1,22 @@
-#include "hil/rig/safe_state.h"
+#include "hil/sim/safe_state.h"
 
-namespace hil::rig {
+#include <cmath>
+#include <sstream>
+
+namespace hil::sim {
+
+Problems SafeStateConfig::validate(double spool_stroke_m, const std::string& k) const {
+  Problems p;
+  std::ostringstream stroke;
+  stroke << spool_stroke_m;
+  require(p, max_missed_commands >= 1 && max_missed_commands <= 1000000, k + ".max_missed_commands",
+          max_missed_commands, "must be in [1, 1e6]");
+  require(p, std::isfinite(safe_i_sv_m) && std::abs(safe_i_sv_m) <= spool_stroke_m, k + ".safe_i_sv_m", safe_i_sv_m,
+          "must be finite and within the spool stroke (actuator.spool_stroke = " + stroke.str() + " m)");
+  require(p, std::isfinite(hold_s) && hold_s >= 0.0 && hold_s <= 3600.0, k + ".hold_s", hold_s, "must be in [0, 3600] s");
+  require(p, resume_after >= 1 && resume_after <= 1000000, k + ".resume_after", resume_after, "must be in [1, 1e6]");
+  return p;
+}
 
 const char* to_string(SafeMode m) noexcept {
   switch (m) {
@@ -54,4 +70,4 @@ SafeDecision SafeStateMachine::step(bool fresh, double i_sv_m, double t_s) noexc
   return {config_.safe_i_sv_m, mode_ == SafeMode::passive};
 }
 
-}  // namespace hil::rig
+}  // namespace hil::sim

@@ -1,0 +1,154 @@
+// The plant side of a step (hil::sim::PlantStep) and its safe state, without
+// DDS: misses → hold → passive → resume against the rule written out here; the
+// step with fresh commands against the Simulator bit for bit (a second
+// composition of the same parts); the safe state's "actuator disabled" as the
+// bypass opened, and as the passive twin without a bypass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "hil/ingest/ingest.h"
+#include "hil/sim/control_stack.h"
+#include "hil/sim/plant_step.h"
+#include "hil/sim/run_row.h"
+#include "hil/sim/safe_state.h"
+#include "hil/sim/simulator.h"
+
+namespace hil::sim {
+namespace {
+
+TEST(SafeState, MissesHoldThenSafeThenPassiveThenResume) {
+  SafeStateConfig c;
+  c.max_missed_commands = 3;
+  c.safe_i_sv_m = -1e-4;
+  c.hold_s = 0.01;
+  c.resume_after = 2;
+  SafeStateMachine m(c);
+  const double dt = 1e-3;
+  double t = 0.0;
+  auto step = [&](bool fresh, double cmd) {
+    const SafeDecision d = m.step(fresh, cmd, t);
+    t += dt;
+    return d;
+  };
+  EXPECT_EQ(step(true, 2e-4).i_sv_m, 2e-4);
+  EXPECT_EQ(step(false, 9.0).i_sv_m, 2e-4);  // zero-order hold
+  EXPECT_EQ(step(false, 9.0).i_sv_m, 2e-4);
+  EXPECT_EQ(m.mode(), SafeMode::normal);
+  SafeDecision d = step(false, 9.0);  // third consecutive miss
+  EXPECT_EQ(m.mode(), SafeMode::hold);
+  EXPECT_EQ(d.i_sv_m, -1e-4);
+  EXPECT_FALSE(d.passive);
+  EXPECT_EQ(m.safe_entries(), 1U);
+  d = step(true, 3e-4);  // one fresh is not enough
+  EXPECT_EQ(m.mode(), SafeMode::hold);
+  d = step(false, 0.0);
+  for (int i = 0; i < 12; ++i) d = step(false, 0.0);
+  EXPECT_EQ(m.mode(), SafeMode::passive);
+  EXPECT_TRUE(d.passive);
+  EXPECT_EQ(step(true, 5e-4).i_sv_m, -1e-4);
+  d = step(true, 6e-4);
+  EXPECT_EQ(m.mode(), SafeMode::normal);
+  EXPECT_EQ(d.i_sv_m, 6e-4);
+  EXPECT_FALSE(d.passive);
+  EXPECT_EQ(m.held_cycles(), 2U);
+}
+
+TEST(PlantStep, FreshCommandsReproduceTheSimulator) {
+  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
+                                              {"duration=0.3"});
+  Simulator simulator(sc);
+  std::vector<RunRow> ref;
+  simulator.run([&](const RunRow& r) { ref.push_back(r); });
+
+  PlantStep plant(sc, SafeStateConfig{});
+  ingest::Ingest ingest(sc.ingest);
+  ingest.reset();
+  ControlStack stack(sc);
+  stack.reset();
+  for (std::uint64_t k = 0; k < plant.step_count(); ++k) {
+    PlantTruth truth;
+    RoadSample road;
+    SensorFrame frame;
+    const double t = static_cast<double>(k) * plant.period_s();
+    plant.sample(k, std::llround(t * 1e9), truth, road, frame);
+    const PlantState state = ingest.process(frame);
+    const ControlOutput out = stack.step(state);
+    const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
+    const auto x = row_values(row);
+    const auto y = row_values(ref[k]);
+    for (std::size_t c = 0; c < x.size(); ++c) {
+      ASSERT_EQ(std::memcmp(&x[c], &y[c], sizeof(double)), 0)
+          << "step " << k << " column " << kRunColumns[c] << ": " << x[c] << " vs " << y[c];
+    }
+    EXPECT_EQ(road.z_r_m, truth.z_r_m);
+    plant.advance(true, out.command.i_sv_m, out.command.bypass_cmd);
+  }
+}
+
+TEST(PlantStep, SafeStateDisablesTheActuator) {
+  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
+                                              {"duration=1"});
+  SafeStateConfig c;
+  c.max_missed_commands = 5;
+  c.hold_s = 0.05;
+  PlantStep plant(sc, c);
+  PlantTruth truth;
+  RoadSample road;
+  SensorFrame frame;
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(true, 1e-4);  // a steady opening: f_a builds up
+  }
+  plant.sample(k, 0, truth, road, frame);
+  EXPECT_GT(std::abs(truth.f_a_n), 1.0);
+  for (; k < 200; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(false, 0.0);
+  }
+  EXPECT_EQ(plant.mode(), SafeMode::passive);
+  plant.sample(k, 0, truth, road, frame);
+  // "Actuator disabled" is the bypass opened (BypassParams): the force bleeds
+  // away through it, to within what the open bypass's ≈24 N·s/m leave.
+  EXPECT_GT(truth.bypass_opening, 0.9);
+  EXPECT_LT(std::abs(truth.f_a_n), 20.0);
+  EXPECT_TRUE(std::isfinite(truth.z_s_m));
+  for (int i = 0; i < 3; ++i, ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(true, 0.0);
+  }
+  EXPECT_EQ(plant.mode(), SafeMode::normal);
+}
+
+TEST(PlantStep, WithoutABypassTheSafeStateIsThePassiveTwin) {
+  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
+                                              {"duration=1", "actuator.bypass.enabled=false"});
+  SafeStateConfig c;
+  c.max_missed_commands = 5;
+  c.hold_s = 0.05;
+  PlantStep plant(sc, c);
+  PlantTruth truth;
+  RoadSample road;
+  SensorFrame frame;
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(true, 1e-4);
+  }
+  for (; k < 200; ++k) {
+    plant.sample(k, 0, truth, road, frame);
+    plant.advance(false, 0.0);
+  }
+  EXPECT_EQ(plant.mode(), SafeMode::passive);
+  plant.sample(k, 0, truth, road, frame);
+  EXPECT_EQ(truth.f_a_n, 0.0);
+  EXPECT_EQ(truth.bypass_opening, 0.0);
+}
+
+
+}  // namespace
+}  // namespace hil::sim
