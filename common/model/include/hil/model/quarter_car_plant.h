@@ -223,11 +223,12 @@ struct ActuatorRate {
   double rate;   ///< ḟ_a [N/s], after stop_at_limits
 };
 
-/// The blow-off's share of ḟ_a, −α A_p Q_r (0 below the crack pressure).
-[[gnu::always_inline]] inline double blow_off_rate(const PlantCoefficients& c, double f_a) {
+/// Adds the blow-off's share of ḟ_a, −α A_p Q_r, to `other` once it has
+/// cracked. A branch, not an added 0: below the crack pressure (nearly always)
+/// nothing joins the stage-to-stage chain of eq. (4).
+[[gnu::always_inline]] inline void add_blow_off(const PlantCoefficients& c, double f_a, double& other) {
   const double over = std::abs(f_a) - c.relief_crack_n;
-  if (!(c.blow_off && over > 0.0)) [[likely]] return 0.0;
-  return -c.relief_gain * std::copysign(over, f_a);
+  if (over > 0.0 && c.blow_off) [[unlikely]] other -= c.relief_gain * std::copysign(over, f_a);
 }
 
 /// The bypass's share of ḟ_a at opening o, −α A_p Q_b.
@@ -239,7 +240,7 @@ struct ActuatorRate {
                                                          double margin_n, double bypass_opening = 0.0) {
   ActuatorRate a;
   a.other = -c.alpha_A_p2 * (x.dz_s - x.dz_u) - c.beta * x.f_a;
-  a.other += blow_off_rate(c, x.f_a);
+  add_blow_off(c, x.f_a, a.other);
   if (bypass_opening > 0.0) a.other += bypass_rate(c, x.f_a, bypass_opening);
   a.gain = c.gamma_sqrt_A_p * x_v;
   a.root = std::sqrt(std::max(0.0, margin_n));
