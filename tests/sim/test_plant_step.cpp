@@ -89,66 +89,59 @@ TEST(PlantStep, FreshCommandsReproduceTheSimulator) {
   }
 }
 
-TEST(PlantStep, SafeStateDisablesTheActuator) {
-  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
-                                              {"duration=1"});
-  SafeStateConfig c;
-  c.max_missed_commands = 5;
-  c.hold_s = 0.05;
-  PlantStep plant(sc, c);
+/// Road 1 with `sets`, a safe state after 5 misses and 50 ms of hold: 100
+/// steps of a steady opening (f_a builds up), then 100 misses (hold, then
+/// passive). Returns the truth at step 200; `k` is left there.
+struct SafeStateRun {
+  explicit SafeStateRun(const std::vector<std::string>& sets)
+      : sc(config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml", sets)),
+        plant(sc, [] {
+          SafeStateConfig c;
+          c.max_missed_commands = 5;
+          c.hold_s = 0.05;
+          return c;
+        }()) {}
+  PlantTruth drive_into_safe_state() {
+    for (; k < 100; ++k) step(true, 1e-4);
+    sample();
+    EXPECT_GT(std::abs(truth.f_a_n), 1.0);
+    for (; k < 200; ++k) step(false, 0.0);
+    sample();
+    return truth;
+  }
+  void sample() { plant.sample(k, 0, truth, road, frame); }
+  void step(bool fresh, double i_sv) {
+    sample();
+    plant.advance(fresh, i_sv);
+  }
+  config::Scenario sc;
+  PlantStep plant;
   PlantTruth truth;
   RoadSample road;
   SensorFrame frame;
   std::uint64_t k = 0;
-  for (; k < 100; ++k) {
-    plant.sample(k, 0, truth, road, frame);
-    plant.advance(true, 1e-4);  // a steady opening: f_a builds up
-  }
-  plant.sample(k, 0, truth, road, frame);
-  EXPECT_GT(std::abs(truth.f_a_n), 1.0);
-  for (; k < 200; ++k) {
-    plant.sample(k, 0, truth, road, frame);
-    plant.advance(false, 0.0);
-  }
-  EXPECT_EQ(plant.mode(), SafeMode::passive);
-  plant.sample(k, 0, truth, road, frame);
+};
+
+TEST(PlantStep, SafeStateDisablesTheActuator) {
+  SafeStateRun run({"duration=1"});
+  const PlantTruth t = run.drive_into_safe_state();
+  EXPECT_EQ(run.plant.mode(), SafeMode::passive);
   // "Actuator disabled" is the bypass opened (BypassParams): the force bleeds
   // away through it, to within what the open bypass's ≈24 N·s/m leave.
-  EXPECT_GT(truth.bypass_opening, 0.9);
-  EXPECT_LT(std::abs(truth.f_a_n), 20.0);
-  EXPECT_TRUE(std::isfinite(truth.z_s_m));
-  for (int i = 0; i < 3; ++i, ++k) {
-    plant.sample(k, 0, truth, road, frame);
-    plant.advance(true, 0.0);
-  }
-  EXPECT_EQ(plant.mode(), SafeMode::normal);
+  EXPECT_GT(t.bypass_opening, 0.9);
+  EXPECT_LT(std::abs(t.f_a_n), 20.0);
+  EXPECT_TRUE(std::isfinite(t.z_s_m));
+  for (int i = 0; i < 3; ++i, ++run.k) run.step(true, 0.0);
+  EXPECT_EQ(run.plant.mode(), SafeMode::normal);
 }
 
 TEST(PlantStep, WithoutABypassTheSafeStateIsThePassiveTwin) {
-  config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
-                                              {"duration=1", "actuator.bypass.enabled=false"});
-  SafeStateConfig c;
-  c.max_missed_commands = 5;
-  c.hold_s = 0.05;
-  PlantStep plant(sc, c);
-  PlantTruth truth;
-  RoadSample road;
-  SensorFrame frame;
-  std::uint64_t k = 0;
-  for (; k < 100; ++k) {
-    plant.sample(k, 0, truth, road, frame);
-    plant.advance(true, 1e-4);
-  }
-  for (; k < 200; ++k) {
-    plant.sample(k, 0, truth, road, frame);
-    plant.advance(false, 0.0);
-  }
-  EXPECT_EQ(plant.mode(), SafeMode::passive);
-  plant.sample(k, 0, truth, road, frame);
-  EXPECT_EQ(truth.f_a_n, 0.0);
-  EXPECT_EQ(truth.bypass_opening, 0.0);
+  SafeStateRun run({"duration=1", "actuator.bypass.enabled=false"});
+  const PlantTruth t = run.drive_into_safe_state();
+  EXPECT_EQ(run.plant.mode(), SafeMode::passive);
+  EXPECT_EQ(t.f_a_n, 0.0);
+  EXPECT_EQ(t.bypass_opening, 0.0);
 }
-
 
 }  // namespace
 }  // namespace hil::sim
