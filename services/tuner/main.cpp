@@ -6,7 +6,10 @@
 //   fixed          publishes the scenario's controller.gains once
 //                  (TRANSIENT_LOCAL: a late joiner gets it too).
 //   passive / open_loop  no gains in play: publishes nothing.
-// In every mode it stays up until the rig shuts down.
+// In every mode it stays up until the rig shuts down. Its inputs pass the
+// frame window (timing.frame_window, hil::rig::offer_input) as the
+// controllers' do: a sample of a frame far ahead is rejected, counted per
+// reason on Health and logged, and cannot make the genuine ones stale.
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -23,7 +26,12 @@ namespace tr = hil::transport;
 
 class TunerService {
  public:
-  explicit TunerService(ServiceRuntime& rt) : rt_(rt), gains_w_(rt.writer<Topic::gains>()) {
+  explicit TunerService(ServiceRuntime& rt)
+      : rt_(rt),
+        gains_w_(rt.writer<Topic::gains>()),
+        state_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)),
+        demand_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)),
+        command_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
     const auto& c = rt.scenario().controller;
     if (c.uses_tuner()) {
       tuner_ = std::make_unique<hil::sim::TunerStage>(c.tuner, c.mode);
@@ -73,15 +81,15 @@ class TunerService {
   void take_inputs() noexcept {
     while (state_r_->take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      state_.offer(state_in_, cursor_, join_);
+      hil::rig::offer_input(state_, state_in_, cursor_, join_, reject_, "plant_state", rt_.stats());
     }
     while (demand_r_->take(demand_idl_)) {
       tr::from_idl(demand_idl_, demand_in_);
-      demand_.offer(demand_in_, cursor_, join_);
+      hil::rig::offer_input(demand_, demand_in_, cursor_, join_, reject_, "force_demand", rt_.stats());
     }
     while (command_r_->take(command_idl_)) {
       tr::from_idl(command_idl_, command_in_);
-      command_.offer(command_in_, cursor_, join_);
+      hil::rig::offer_input(command_, command_in_, cursor_, join_, reject_, "valve_command", rt_.stats());
     }
     auto& st = rt_.stats();
     st.stale_inputs = join_.stale;
@@ -94,7 +102,7 @@ class TunerService {
     tr::to_idl(g, gains_idl_);
     gains_w_.write(gains_idl_);
     auto& st = rt_.stats();
-    if (hil::rig::check_state(state_.front()) != hil::rig::InputFault::none) ++st.rejected_inputs;
+    st.reject(hil::rig::check_state(state_.front()));
     ++st.cycles;
     st.last = state_.front().stamp;
     st.compute.record(hil::rig::monotonic_ns() - t0);
@@ -103,6 +111,7 @@ class TunerService {
   }
 
   void report() {
+    hil::rig::warn_new_rejections(reject_, "nothing");
     if (tuner_ && tuner_->tuner().rejected_count() != reported_rejects_) {
       reported_rejects_ = tuner_->tuner().rejected_count();
       spdlog::warn("tuner held its gains on {} non-finite input/output(s) in total", reported_rejects_);
@@ -134,6 +143,7 @@ class TunerService {
   hil_idl::ForceDemand demand_idl_;
   hil_idl::ValveCommand command_idl_;
   hil_idl::Gains gains_idl_;
+  hil::rig::RejectLog reject_{"plant_state"};
   std::uint64_t reported_rejects_ = 0;
   std::uint64_t reported_stale_ = 0;
   std::uint64_t reported_skipped_ = 0;

@@ -16,6 +16,8 @@
 #include <mutex>
 #include <thread>
 
+#include "hil/control/gains.h"
+#include "hil/fuzzy/tuner.h"
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
 #include "probe.h"
@@ -144,6 +146,92 @@ TEST_F(ForgedInputs, LockstepRigKeepsTheGenuineInputsAndEqualsSim) {
   const std::string b = read_file(sim_csv);
   EXPECT_GT(a.size(), 1000U);
   EXPECT_TRUE(a == b) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
+}
+
+
+// The tuner's inputs pass the same window: with the type-2 tuner in the loop
+// (every step waits for its gains), samples of frame 2^63 on its three inputs
+// must not make it drop the genuine ones (it would stop publishing gains, and
+// every step would run on stale gains after timing.gains_timeout_s).
+TEST_F(ForgedInputs, TunerIgnoresFramesBeyondTheWindowAndTheRigEqualsSim) {
+  fuzzy::TunerConfig cfg;
+  cfg.base_gains = control::recommended_fixed_gains();
+  const std::string weights = dir_ + "/type2.json";
+  fuzzy::GainTuner(cfg).save(weights);
+  const std::string rig_file = source_path("configs/rigs/default.yaml");
+  const std::vector<std::string> sets =
+      with(loopback(), {domain(160), "timing.observers=1", "timing.status_period_s=0.1", "scenario.duration=1.0",
+                        "scenario.controller.mode=type2", "scenario.controller.tuner.weights=" + weights});
+  const RigConfig rig = load_rig(rig_file, sets);
+  const std::string rig_csv = dir_ + "/rig.csv";
+  RunRecorder recorder(rig.scenario, rig_csv);
+  RunCollector collector(rig, recorder.sink());
+  SupervisionProbe sup(rig, "forged_probe");
+
+  transport::Participant p(rig.participant("forger"));
+  transport::Writer<hil_idl::PlantState> state_w(p, std::string(topic_name(Topic::plant_state)),
+                                                 rig.qos_of(Topic::plant_state));
+  transport::Writer<hil_idl::ForceDemand> demand_w(p, std::string(topic_name(Topic::force_demand)),
+                                                   rig.qos_of(Topic::force_demand));
+  transport::Writer<hil_idl::ValveCommand> cmd_w(p, std::string(topic_name(Topic::valve_command)),
+                                                 rig.qos_of(Topic::valve_command));
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t newest_frame = 0;
+  bool stop = false;
+  transport::Reader<hil_idl::SensorFrame> frame_r(
+      p, std::string(topic_name(Topic::sensor_frame)), observer_qos(rig.qos_of(Topic::sensor_frame)),
+      [&](const hil_idl::SensorFrame& f, const transport::SampleMeta&) {
+        std::lock_guard<std::mutex> lock(m);
+        newest_frame = std::max(newest_frame, f.stamp().frame_seq());
+        cv.notify_all();
+      });
+  std::atomic<bool> forged{false};
+  std::thread forger([&] {
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, 60s, [&] { return stop || newest_frame >= 20; }) || stop) return;
+    lock.unlock();
+    const hil::FrameStamp far{std::uint64_t{1} << 63, 0};
+    hil::PlantState s;
+    s.stamp = far;
+    s.valid = true;
+    state_w.write(transport::to_idl(s));
+    hil::ForceDemand d;
+    d.stamp = far;
+    demand_w.write(transport::to_idl(d));
+    hil::ValveCommand c;
+    c.stamp = far;
+    cmd_w.write(transport::to_idl(c));
+    forged = true;
+  });
+
+  start_services(rig_file, sets);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool complete = collector.run(20s, [&] { return std::chrono::steady_clock::now() - t0 < 90s; });
+  recorder.close();
+  {
+    std::lock_guard<std::mutex> lock(m);
+    stop = true;
+    cv.notify_all();
+  }
+  forger.join();
+  expect_all_exit_cleanly(20000ms);
+  EXPECT_TRUE(forged.load());
+  EXPECT_TRUE(complete);
+  EXPECT_EQ(collector.counts().incomplete_rows, 0U);
+  const auto tuner = sup.health("tuner");
+  ASSERT_TRUE(tuner.has_value());
+  EXPECT_GE(by_reason(*tuner, InputFault::future_frame), 1U);
+
+  const std::string sim_csv = dir_ + "/sim.csv";
+  children_->start("hil-sim", bin("hil-sim"),
+                   {"--config", rig.scenario_path, "--out", sim_csv, "--log-level", "warn", "--set", "duration=1.0",
+                    "--set", "controller.mode=type2", "--set", "controller.tuner.weights=" + weights});
+  ASSERT_TRUE(children_->wait("hil-sim", 60000ms));
+  ASSERT_EQ(children_->exit_code("hil-sim"), 0) << children_->log("hil-sim");
+  const std::string a = read_file(rig_csv);
+  EXPECT_GT(a.size(), 1000U);
+  EXPECT_TRUE(a == read_file(sim_csv)) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
 }
 
 }  // namespace

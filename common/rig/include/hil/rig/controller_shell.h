@@ -35,6 +35,20 @@
 
 namespace hil::rig {
 
+/// Where an input sample of a controller (or the tuner) enters: offered to
+/// its queue against the cursor; one beyond the frame window is rejected,
+/// noted in `log` (as input `input`) and counted per reason in `stats`.
+/// Real-time safe.
+template <class Sig, std::size_t N>
+void offer_input(InputQueue<Sig, N>& queue, const Sig& v, const FrameCursor& cursor, JoinCounters& join,
+                 RejectLog& log, const char* input, CycleStats& stats) noexcept {
+  const InputFault fault = queue.offer(v, cursor, join);
+  if (fault == InputFault::none) return;
+  log.input = input;
+  log.note(fault, v.stamp.frame_seq);
+  stats.reject(fault);
+}
+
 class ControllerShell {
  public:
   /// Creates the gains reader, watches it and rig_command, registers the report.
@@ -61,11 +75,7 @@ class ControllerShell {
   /// `input`) and counted per reason in the process's CycleStats.
   template <class Sig, std::size_t N>
   void offer(InputQueue<Sig, N>& queue, const Sig& v, RejectLog& log, const char* input) noexcept {
-    const InputFault fault = queue.offer(v, cursor_, join_);
-    if (fault == InputFault::none) return;
-    log.input = input;
-    log.note(fault, v.stamp.frame_seq);
-    rt_.stats().reject(fault);
+    offer_input(queue, v, cursor_, join_, log, input, rt_.stats());
   }
 
   /// A rejected input of frame k (fault none: nothing): logged in `log`,
