@@ -133,9 +133,13 @@ class ValveLaw {
 ///  - |i_sv| <= i_sv_limit_m (ValveCommand::limited).
 ///
 /// Ports:  PlantState, ForceDemand {f_d, ḟ_d, f̈_d}, Gains {λ4, λ5, ε_valve, φ_valve}
-///         ──► update() ──► ValveCommand {i_sv [m], s_f [N/s], limited}
+///         ──► update() ──► ValveCommand {i_sv [m], s_f [N/s], limited, bypass_cmd [0..1]}
+///  - saturation-aware blend (bypass_blend.h, ValveLoopParams::blend, with a
+///    bypass in the model): bypass_cmd from the valve's predicted utilisation;
+///    i_sv is scaled by (1 − bypass_cmd), and while it blends the disturbance
+///    estimate is reset and the prediction not trusted (it has no bypass).
 /// State:  the play replica's x_v [m]; the last prediction and the disturbance
-///         estimate [N/s]; the spool step estimate; the last command (held on
+///         estimate [N/s]; the spool step estimate; the blend; the last command (held on
 ///         invalid input).
 /// Units:  λ4 dimensionless, λ5 [1/s], s_f [N/s], ε_valve [N/s²], φ_valve [N/s];
 ///         parameter units and ranges in ValveLoopParams.
