@@ -11,7 +11,7 @@ mkdir -p out
 bin=./build/bin
 # The main job's rig: ISO 8608 class C at 72 km/h (configs/rigs/comfort.yaml says why).
 rig="${1:-configs/rigs/comfort.yaml}"
-scenario=configs/scenarios/paper_road1.yaml
+scenario=configs/scenarios/iso8608_c.yaml  # the rig's scenario (used without the rig)
 
 if [ -x "$bin/hil-launch" ] && [ -f "$rig" ]; then
   scenario=$("$bin/hil" launch "$rig" --print-scenario)
