@@ -17,7 +17,10 @@ if [ -x "$bin/hil-launch" ] && [ -f "$rig" ]; then
   scenario=$("$bin/hil" launch "$rig" --print-scenario)
   echo
   echo "== hil launch $rig: every rig process separate, over Fast DDS =="
-  "$bin/hil" launch "$rig" --out out/active.csv --metrics out/active_metrics.json
+  # Exit 3 is a degraded run (it ran, but e.g. a process restarted): still
+  # show the comparison, then end with that code. Anything else stops here.
+  "$bin/hil" launch "$rig" --out out/active.csv --metrics out/active_metrics.json || launch_rc=$?
+  if [ "${launch_rc:-0}" -ne 0 ] && [ "${launch_rc:-0}" -ne 3 ]; then exit "$launch_rc"; fi
   active_label="active (DDS rig)"
 else
   # The distributed rig is not part of this build: say so, and run the very
@@ -37,3 +40,7 @@ echo "== result: $active_label against passive, same road (ratio < 1: the active
 "$bin/hil" table out/active_metrics.json out/passive_metrics.json --label "$active_label" --label passive
 echo
 echo "Results: out/active_metrics.json, out/passive_metrics.json, run CSVs in out/, figures in out/figures/"
+if [ "${launch_rc:-0}" -eq 3 ]; then
+  echo "The rig's result was 'degraded' (its reasons are in the summary above): exit code 3."
+  exit 3
+fi
