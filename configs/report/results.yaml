@@ -17,7 +17,10 @@
 #   columns             the controller columns of every table: {label, overrides}
 #   tables              each {title, description, roads: [{label, scenario, overrides, omit}],
 #                       and optionally its own columns, metrics, ratios, reference, and
-#                       figures: [{road, name, signals, columns, tmin, tmax}]}
+#                       figures: [{road, name, signals, columns, tmin, tmax}], and
+#                       sweep_figure: {name, title, metric, x_label, x (one number per column
+#                       but the reference), log_x, marks: [{label, x}]}: the metric's ratio to
+#                       the reference against x, one line per road}
 # A cell runs `hil sim --config <road's scenario>` with the overrides in this order:
 # matrix-wide, road, column, then the command line's --set. Scenario paths are
 # relative to this file. A road's `omit` lists columns not shown on that road
@@ -116,6 +119,16 @@ tables:
         overrides: [controller.mode=fixed, actuator.valve.rated_flow_lpm=63]
     metrics: [rms_body_accel, rms_wk_body_accel, max_susp_travel, peak_f_a]
     ratios: [rms_body_accel, rms_wk_body_accel]
+    sweep_figure:
+      name: valve_size
+      title: "Wk-weighted RMS body acceleration against the valve's rating"
+      metric: rms_wk_body_accel
+      x_label: "valve rating at 70 bar [L/min] (log scale)"
+      x: [5.4, 10, 19, 38, 63]
+      log_x: true
+      marks:
+        - {label: small valve, x: 5.4}
+        - {label: default, x: 38}
     roads:
       - label: ISO 8608 C, 72 km/h
         scenario: ../scenarios/iso8608_c.yaml

@@ -448,3 +448,38 @@ TEST_F(ToolsTest, TableShowsEachRunAndItsRatioToTheReference) {
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
 }
+
+TEST_F(ToolsTest, ReportDrawsASweepFigureAndChecksItsSpecification) {
+  // A table of two valve sizes against passive on one short road, with the
+  // ratio-against-rating figure: the PNG exists at the matrix's size and the
+  // page links it; a wrong number of x values and an unknown metric are named.
+  const std::string road = kSource + "/configs/scenarios/bump.yaml";
+  auto matrix = [&](const std::string& sweep) {
+    return "title: Sweep\nreference: passive\nfigure_size: [640, 400]\nfigure_terminal: png\n"
+           "columns:\n  - {label: passive, overrides: [controller.mode=passive]}\n"
+           "  - {label: small, overrides: [controller.mode=fixed, actuator.spool_stroke=1e-3]}\n"
+           "  - {label: default, overrides: [controller.mode=fixed]}\n"
+           "tables:\n  - title: Valves\n    ratios: [rms_body_accel]\n    roads:\n"
+           "      - {label: bump, scenario: " + road + ", overrides: [road.start_s=0.1]}\n" + sweep;
+  };
+  const fs::path good = dir_ / "good.yaml";
+  std::ofstream(good) << matrix(
+      "    sweep_figure: {name: sizes, title: Sizes, metric: rms_body_accel, x_label: L/min, x: [5.4, 38],\n"
+      "                   log_x: true, marks: [{label: default, x: 38}]}\n");
+  const fs::path page = dir_ / "page.md";
+  const Proc r = run(quote(kReport) + " --matrix " + quote(good) + " --out " + quote(page) +
+                     " --set duration=0.5 --log-level warn");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path png = dir_ / "figures" / "sizes.png";
+  EXPECT_EQ(png_size(png), std::make_pair(std::uint32_t{640}, std::uint32_t{400})) << png;
+  EXPECT_NE(slurp(page).find("(figures/sizes.png)"), std::string::npos) << slurp(page);
+  EXPECT_FALSE(fs::exists(dir_ / "figures" / "sizes.dat.tmp"));
+
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << matrix("    sweep_figure: {name: sizes, metric: no_such_metric, x: [5.4]}\n");
+  const Proc b = run(quote(kReport) + " --matrix " + quote(bad) + " --out " + quote(dir_ / "b.md"));
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_NE(b.err.find("tables[0].sweep_figure.x"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("tables[0].sweep_figure.metric"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(dir_ / "b.md"));
+}

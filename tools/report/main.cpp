@@ -18,9 +18,11 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <cmath>
 #include <thread>
 
 #include "figures.h"
+#include "sweep_figure.h"
 #include "hil/app/app.h"
 #include "hil/config/scenario.h"
 #include "hil/sim/simulator.h"
@@ -354,6 +356,31 @@ int main(int argc, char** argv) {
             after += "![" + f.road + ": " + signal + "](" + rel + ")\n";
           }
         }
+      }
+      if (figures && t.sweep_figure) {
+        const auto& f = *t.sweep_figure;
+        std::size_t ref = 0;
+        while (t.columns[ref].label != t.reference) ++ref;
+        const auto value = [&](std::size_t r, std::size_t c) {
+          for (const auto& e : hil::metrics::metric_entries(cases[cell[ti][r][c]].result.metrics)) {
+            if (e.name == f.metric) return e.value;
+          }
+          return std::nan("");
+        };
+        std::vector<std::string> roads;
+        std::vector<std::vector<double>> y;
+        for (std::size_t r = 0; r < t.roads.size(); ++r) {
+          roads.push_back(t.roads[r].label);
+          y.emplace_back();
+          for (std::size_t c = 0; c < t.columns.size(); ++c) {
+            if (c != ref) y.back().push_back(value(r, c) / value(r, ref));
+          }
+        }
+        const std::string p = hil::report::write_sweep_figure(f, t.reference, roads, y, figures_dir, m.figure_width_px,
+                                                              m.figure_height_px, m.figure_terminal);
+        spdlog::info("wrote {}", p);
+        const fs::path page_dir = fs::absolute(out_path).parent_path();
+        after += "\n![" + f.title + "](" + fs::relative(fs::absolute(p), page_dir).generic_string() + ")\n";
       }
       pt.after = after;
       tables.push_back(std::move(pt));

@@ -266,7 +266,7 @@ Matrix load_matrix(const std::string& path) {
       const YAML::Node tn = tables[ti];
       const std::string tk = "tables[" + std::to_string(ti) + "]";
       if (!r.check_map(tn, tk, {"title", "description", "roads", "columns", "metrics", "ratios", "reference",
-                                "figures"})) {
+                                "figures", "sweep_figure"})) {
         continue;
       }
       Table t;
@@ -363,6 +363,49 @@ Matrix load_matrix(const std::string& path) {
             r.problem(k + ".tmin", std::to_string(*f.t_min_s), "must be < tmax");
           }
           t.figures.push_back(f);
+        }
+      }
+      if (tn["sweep_figure"]) {
+        const YAML::Node sf = tn["sweep_figure"];
+        const std::string k = tk + ".sweep_figure";
+        if (r.check_map(sf, k, {"name", "title", "metric", "x_label", "x", "log_x", "marks"})) {
+          SweepFigure f;
+          f.name = r.string(sf["name"], k + ".name", "");
+          if (!valid_file_stem(f.name)) {
+            r.problem(k + ".name", f.name, "must be a file name stem of letters, digits, '_', '-', '.'");
+          } else if (!figure_names.insert(f.name).second) {
+            r.problem(k + ".name", f.name, "another figure has this name");
+          }
+          f.title = r.string(sf["title"], k + ".title", "");
+          f.x_label = r.string(sf["x_label"], k + ".x_label", "");
+          const std::string metric = r.string(sf["metric"], k + ".metric", "");
+          f.metric = canonical_metric(metric);
+          if (f.metric.empty()) r.problem(k + ".metric", metric, "unknown metric");
+          f.log_x = sf["log_x"] && sf["log_x"].IsScalar() && sf["log_x"].as<std::string>() == "true";
+          const YAML::Node xs = sf["x"];
+          const std::size_t points = t.columns.size() - (t.reference.empty() ? 0 : 1);
+          if (!xs || !xs.IsSequence() || xs.size() != points) {
+            r.problem(k + ".x", xs ? Reader::text(xs) : "",
+                      "must list one number per column other than the reference (" + std::to_string(points) + ")");
+          } else {
+            for (std::size_t i = 0; i < xs.size(); ++i) {
+              const auto v = r.number(xs[i], k + ".x[" + std::to_string(i) + "]");
+              if (v && (!f.log_x || *v > 0.0)) {
+                f.x.push_back(*v);
+              } else {
+                r.problem(k + ".x[" + std::to_string(i) + "]", Reader::text(xs[i]), "must be a number (> 0 with log_x)");
+              }
+            }
+          }
+          const YAML::Node ms = sf["marks"];
+          for (std::size_t i = 0; ms && ms.IsSequence() && i < ms.size(); ++i) {
+            const std::string mk = k + ".marks[" + std::to_string(i) + "]";
+            if (!r.check_map(ms[i], mk, {"label", "x"})) continue;
+            const auto v = r.number(ms[i]["x"], mk + ".x");
+            if (v) f.marks.emplace_back(r.string(ms[i]["label"], mk + ".label", ""), *v);
+          }
+          if (t.reference.empty()) r.problem(k, "", "needs the table's `reference` column (the ratios' divisor)");
+          t.sweep_figure = f;
         }
       }
       m.tables.push_back(t);

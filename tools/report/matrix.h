@@ -10,6 +10,7 @@
 /// same list, which is how every row of the page can be reproduced.
 
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,19 @@ struct FigureSpec {
   std::optional<double> t_max_s;
 };
 
+/// One metric's ratio to the reference column against a number given per
+/// column (e.g. the valve's rated flow), one line per road; vertical marks
+/// name chosen points (e.g. the default and the small valve).
+struct SweepFigure {
+  std::string name;     ///< <figures dir>/<name>.png
+  std::string title;
+  std::string metric;   ///< canonical metric name
+  std::string x_label;
+  std::vector<double> x;  ///< one per column other than the reference, in column order
+  bool log_x = false;
+  std::vector<std::pair<std::string, double>> marks;  ///< label, x
+};
+
 struct Table {
   std::string title;        ///< unique in the page; the `## ` heading
   std::string description;  ///< markdown under the heading (may be empty)
@@ -47,6 +61,7 @@ struct Table {
   std::vector<std::string> ratios;   ///< metrics also shown divided by the reference column's value
   std::string reference;             ///< column label the ratios divide by ("" = no ratios)
   std::vector<FigureSpec> figures;
+  std::optional<SweepFigure> sweep_figure;
 };
 
 struct Matrix {
