@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "hil/control/gains.h"
@@ -26,7 +27,75 @@
 namespace hil::rig::test {
 namespace {
 
-class ForgedInputs : public RigProcessTest {};
+class FrameWatch;
+
+class ForgedInputs : public RigProcessTest {
+ protected:
+  /// Starts the rig's services, collects the run, then stops the forger
+  /// (`watch` wakes it, `forger` is joined) and checks every process exited.
+  /// Returns whether the collection completed.
+  bool run_rig(const std::string& rig_file, const std::vector<std::string>& sets, RunCollector& collector,
+               RunRecorder& recorder, FrameWatch& watch, std::thread& forger);
+
+  /// The oracle: hil sim on the rig's scenario (with `sets`) writes the same CSV, byte for byte.
+  void expect_rig_csv_equals_sim(const RigConfig& rig, const std::string& rig_csv, std::vector<std::string> sets) {
+    const std::string sim_csv = dir_ + "/sim.csv";
+    std::vector<std::string> args{"--config", rig.scenario_path, "--out", sim_csv, "--log-level", "warn"};
+    for (auto& set : sets) args.insert(args.end(), {"--set", std::move(set)});
+    children_->start("hil-sim", bin("hil-sim"), args);
+    ASSERT_TRUE(children_->wait("hil-sim", 60000ms));
+    ASSERT_EQ(children_->exit_code("hil-sim"), 0) << children_->log("hil-sim");
+    const std::string a = read_file(rig_csv);
+    EXPECT_GT(a.size(), 1000U);
+    EXPECT_TRUE(a == read_file(sim_csv)) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
+  }
+};
+
+/// The forger's view of the rig's progress: the newest genuine sensor frame
+/// (its own forged frames, numbered from 2^62 up, are not counted).
+class FrameWatch {
+ public:
+  FrameWatch(transport::Participant& p, const RigConfig& rig)
+      : reader_(p, std::string(topic_name(Topic::sensor_frame)), observer_qos(rig.qos_of(Topic::sensor_frame)),
+                [this](const hil_idl::SensorFrame& f, const transport::SampleMeta&) {
+                  if (f.stamp().frame_seq() >= (std::uint64_t{1} << 62)) return;
+                  std::lock_guard<std::mutex> lock(m_);
+                  newest_ = std::max(newest_, f.stamp().frame_seq());
+                  cv_.notify_all();
+                }) {}
+
+  /// Blocks until a frame >= `frame` was seen: the newest frame, or nothing
+  /// after stop() or the timeout.
+  std::optional<std::uint64_t> wait_for(std::uint64_t frame, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(m_);
+    if (!cv_.wait_for(lock, timeout, [&] { return stop_ || newest_ >= frame; }) || stop_) return std::nullopt;
+    return newest_;
+  }
+  void stop() {
+    std::lock_guard<std::mutex> lock(m_);
+    stop_ = true;
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::uint64_t newest_ = 0;
+  bool stop_ = false;
+  transport::Reader<hil_idl::SensorFrame> reader_;  // last: its callback uses the members above
+};
+
+bool ForgedInputs::run_rig(const std::string& rig_file, const std::vector<std::string>& sets,
+                           RunCollector& collector, RunRecorder& recorder, FrameWatch& watch, std::thread& forger) {
+  start_services(rig_file, sets);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool complete = collector.run(20s, [&] { return std::chrono::steady_clock::now() - t0 < 90s; });
+  recorder.close();
+  watch.stop();
+  forger.join();
+  expect_all_exit_cleanly(20000ms);
+  return complete;
+}
 
 std::uint64_t by_reason(const hil_idl::Health& h, InputFault f) {
   const auto i = static_cast<std::size_t>(f);
@@ -52,27 +121,15 @@ TEST_F(ForgedInputs, LockstepRigKeepsTheGenuineInputsAndEqualsSim) {
                                                  rig.qos_of(Topic::plant_state));
   transport::Writer<hil_idl::ValveCommand> cmd_w(p, std::string(topic_name(Topic::valve_command)),
                                                  rig.qos_of(Topic::valve_command));
-  std::mutex m;
-  std::condition_variable cv;
-  std::uint64_t newest_frame = 0;
-  bool stop = false;
-  transport::Reader<hil_idl::SensorFrame> frame_r(
-      p, std::string(topic_name(Topic::sensor_frame)), observer_qos(rig.qos_of(Topic::sensor_frame)),
-      [&](const hil_idl::SensorFrame& f, const transport::SampleMeta&) {
-        if (f.stamp().frame_seq() >= (std::uint64_t{1} << 62)) return;  // our own forged frame
-        std::lock_guard<std::mutex> lock(m);
-        newest_frame = std::max(newest_frame, f.stamp().frame_seq());
-        cv.notify_all();
-      });
+  FrameWatch watch(p, rig);
   constexpr std::uint64_t kForged = std::uint64_t{1} << 63;
   constexpr std::uint64_t kStart = 20;
   constexpr std::uint64_t kRogueFrames = 40;
   std::atomic<std::uint64_t> rogue_sent{0};
   std::thread forger([&] {
-    std::unique_lock<std::mutex> lock(m);
-    if (!cv.wait_for(lock, 60s, [&] { return stop || newest_frame >= kStart; }) || stop) return;
-    const std::uint64_t k = newest_frame;
-    lock.unlock();
+    const auto started = watch.wait_for(kStart, 60s);
+    if (!started) return;
+    const std::uint64_t k = *started;
     hil::SensorFrame f;  // a plausible frame (zeros are within every range)
     f.stamp = {kForged, 0};
     frame_w.write(transport::to_idl(f));
@@ -88,32 +145,19 @@ TEST_F(ForgedInputs, LockstepRigKeepsTheGenuineInputsAndEqualsSim) {
     c.i_sv_m = std::numeric_limits<double>::quiet_NaN();
     cmd_w.write(transport::to_idl(c));
     // A second valve controller: a plausible answer to every frame it sees.
-    lock.lock();
     for (std::uint64_t next = k; next < k + kRogueFrames;) {
-      if (!cv.wait_for(lock, 10s, [&] { return stop || newest_frame >= next; }) || stop) return;
-      const std::uint64_t now = newest_frame;
-      lock.unlock();
-      for (; next <= now && next < k + kRogueFrames; ++next) {
+      const auto now = watch.wait_for(next, 10s);
+      if (!now) return;
+      for (; next <= *now && next < k + kRogueFrames; ++next) {
         c.stamp = {next, 0};
         c.i_sv_m = -0.5 * rig.scenario.plant.actuator.spool_stroke_m;
         cmd_w.write(transport::to_idl(c));
         ++rogue_sent;
       }
-      lock.lock();
     }
   });
 
-  start_services(rig_file, sets);
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool complete = collector.run(20s, [&] { return std::chrono::steady_clock::now() - t0 < 90s; });
-  recorder.close();
-  {
-    std::lock_guard<std::mutex> lock(m);
-    stop = true;
-    cv.notify_all();
-  }
-  forger.join();
-  expect_all_exit_cleanly(20000ms);
+  const bool complete = run_rig(rig_file, sets, collector, recorder, watch, forger);
   EXPECT_TRUE(complete);
   EXPECT_EQ(collector.counts().rows, rig.step_count());
   EXPECT_EQ(collector.counts().incomplete_rows, 0U);
@@ -137,15 +181,7 @@ TEST_F(ForgedInputs, LockstepRigKeepsTheGenuineInputsAndEqualsSim) {
   EXPECT_TRUE(contains(plant_log, "from a second writer")) << plant_log;
 
   // The oracle: hil sim on the same scenario.
-  const std::string sim_csv = dir_ + "/sim.csv";
-  children_->start("hil-sim", bin("hil-sim"),
-                   {"--config", rig.scenario_path, "--out", sim_csv, "--log-level", "warn", "--set", "duration=1.0"});
-  ASSERT_TRUE(children_->wait("hil-sim", 60000ms));
-  ASSERT_EQ(children_->exit_code("hil-sim"), 0) << children_->log("hil-sim");
-  const std::string a = read_file(rig_csv);
-  const std::string b = read_file(sim_csv);
-  EXPECT_GT(a.size(), 1000U);
-  EXPECT_TRUE(a == b) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
+  expect_rig_csv_equals_sim(rig, rig_csv, {"duration=1.0"});
 }
 
 
@@ -175,22 +211,10 @@ TEST_F(ForgedInputs, TunerIgnoresFramesBeyondTheWindowAndTheRigEqualsSim) {
                                                    rig.qos_of(Topic::force_demand));
   transport::Writer<hil_idl::ValveCommand> cmd_w(p, std::string(topic_name(Topic::valve_command)),
                                                  rig.qos_of(Topic::valve_command));
-  std::mutex m;
-  std::condition_variable cv;
-  std::uint64_t newest_frame = 0;
-  bool stop = false;
-  transport::Reader<hil_idl::SensorFrame> frame_r(
-      p, std::string(topic_name(Topic::sensor_frame)), observer_qos(rig.qos_of(Topic::sensor_frame)),
-      [&](const hil_idl::SensorFrame& f, const transport::SampleMeta&) {
-        std::lock_guard<std::mutex> lock(m);
-        newest_frame = std::max(newest_frame, f.stamp().frame_seq());
-        cv.notify_all();
-      });
+  FrameWatch watch(p, rig);
   std::atomic<bool> forged{false};
   std::thread forger([&] {
-    std::unique_lock<std::mutex> lock(m);
-    if (!cv.wait_for(lock, 60s, [&] { return stop || newest_frame >= 20; }) || stop) return;
-    lock.unlock();
+    if (!watch.wait_for(20, 60s)) return;
     const hil::FrameStamp far{std::uint64_t{1} << 63, 0};
     hil::PlantState s;
     s.stamp = far;
@@ -205,17 +229,7 @@ TEST_F(ForgedInputs, TunerIgnoresFramesBeyondTheWindowAndTheRigEqualsSim) {
     forged = true;
   });
 
-  start_services(rig_file, sets);
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool complete = collector.run(20s, [&] { return std::chrono::steady_clock::now() - t0 < 90s; });
-  recorder.close();
-  {
-    std::lock_guard<std::mutex> lock(m);
-    stop = true;
-    cv.notify_all();
-  }
-  forger.join();
-  expect_all_exit_cleanly(20000ms);
+  const bool complete = run_rig(rig_file, sets, collector, recorder, watch, forger);
   EXPECT_TRUE(forged.load());
   EXPECT_TRUE(complete);
   EXPECT_EQ(collector.counts().incomplete_rows, 0U);
@@ -223,15 +237,8 @@ TEST_F(ForgedInputs, TunerIgnoresFramesBeyondTheWindowAndTheRigEqualsSim) {
   ASSERT_TRUE(tuner.has_value());
   EXPECT_GE(by_reason(*tuner, InputFault::future_frame), 1U);
 
-  const std::string sim_csv = dir_ + "/sim.csv";
-  children_->start("hil-sim", bin("hil-sim"),
-                   {"--config", rig.scenario_path, "--out", sim_csv, "--log-level", "warn", "--set", "duration=1.0",
-                    "--set", "controller.mode=type2", "--set", "controller.tuner.weights=" + weights});
-  ASSERT_TRUE(children_->wait("hil-sim", 60000ms));
-  ASSERT_EQ(children_->exit_code("hil-sim"), 0) << children_->log("hil-sim");
-  const std::string a = read_file(rig_csv);
-  EXPECT_GT(a.size(), 1000U);
-  EXPECT_TRUE(a == read_file(sim_csv)) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
+  expect_rig_csv_equals_sim(rig, rig_csv,
+                            {"duration=1.0", "controller.mode=type2", "controller.tuner.weights=" + weights});
 }
 
 }  // namespace
