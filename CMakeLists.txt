@@ -21,6 +21,15 @@ if(HIL_WERROR)
   list(APPEND HIL_WARNINGS -Werror)
 endif()
 
+# Sanitizer build (development and the once-per-release check of issue 20):
+# -DHIL_SANITIZE=address,undefined builds everything, generated code included,
+# with those sanitizers; UBSan findings abort so that a test fails on them.
+set(HIL_SANITIZE "" CACHE STRING "comma list of -fsanitize= values (empty: none)")
+if(HIL_SANITIZE)
+  add_compile_options(-fsanitize=${HIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${HIL_SANITIZE})
+endif()
+
 # Every project target calls this; generated code (fastddsgen) does not, so its
 # warnings are not ours to fix.
 function(hil_target_defaults target)
