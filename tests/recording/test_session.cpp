@@ -4,7 +4,14 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <sched.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdio>
+#include <cstring>
 #include <bit>
 #include <cmath>
 #include <thread>
@@ -208,6 +215,100 @@ TEST(Session, SizeCapActsAsFullDisk) {
   SessionReader r((dir / "cap.db3").string());
   EXPECT_GT(r.message_count(), 100U);  // what was committed before is there
   fs::remove_all(dir);
+}
+
+/// Issue 20, case 12: a session still in WAL mode (its recorder running or
+/// killed) copied without its -wal file names the missing log, not "not a
+/// session" or "truncated"; with the log copied too it opens.
+TEST(Session, CopiedWithoutItsLogNamesTheLog) {
+  const auto dir = temp_dir("nowal");
+  const std::string live = (dir / "live.db3").string();
+  SessionWriter w(live, {});
+  const auto* ps = find_type("PlantState");
+  const auto t = w.add_topic("hil/plant_state", "hil_idl::PlantState", std::string(ps->resolved_idl()), qos_to_json({}));
+  const auto wr = w.add_writer(t, "g", 1);
+  w.begin();
+  for (std::uint64_t k = 0; k < 50; ++k) w.add_message(t, wr, 0, static_cast<std::int64_t>(k), k, k, bytes_of(plant_state(k)));
+  w.commit();
+  ASSERT_TRUE(fs::exists(live + "-wal"));
+  fs::copy_file(live, dir / "alone.db3");
+  const std::string err = error_of((dir / "alone.db3").string());
+  EXPECT_NE(err.find("alone.db3-wal"), std::string::npos) << err;
+  EXPECT_NE(err.find("WAL mode"), std::string::npos) << err;
+  fs::copy_file(live, dir / "both.db3");
+  fs::copy_file(live + "-wal", dir / "both.db3-wal");
+  EXPECT_EQ(error_of((dir / "both.db3").string()), "");
+  SessionReader r((dir / "both.db3").string());
+  EXPECT_EQ(r.message_count(), 50U);
+  w.close();
+  fs::remove_all(dir);
+}
+
+/// Issue 20, case 9: a session recorded until a real file system is full
+/// (ENOSPC from the kernel, not the writer's own size cap) must open, with
+/// what was committed, not be called truncated. A 1 MiB tmpfs in a private
+/// mount namespace of a forked child (nothing outside the child sees it);
+/// the child reports "<messages committed> <messages read>" or the error.
+TEST(Session, RealDiskFullSessionOpens) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root (mounts a 1 MiB tmpfs in a private mount namespace)";
+  const auto dir = temp_dir("diskfull");
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(fds[0]);
+    auto report = [&](const std::string& text) {
+      (void)!write(fds[1], text.data(), text.size());
+      _exit(0);
+    };
+    if (unshare(CLONE_NEWNS) != 0 || mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
+        mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=1m") != 0) {
+      report(std::string("setup: ") + std::strerror(errno));
+    }
+    const std::string path = (dir / "full.db3").string();
+    std::uint64_t committed = 0;
+    std::string error;
+    try {
+      SessionWriter w(path, {});
+      const auto* ps = find_type("PlantState");
+      const auto t = w.add_topic("hil/plant_state", "hil_idl::PlantState", std::string(ps->resolved_idl()),
+                                 qos_to_json({}));
+      const auto wr = w.add_writer(t, "g", 1);
+      for (std::uint64_t k = 0; k < 1000000; ++k) {
+        if (k % 100 == 0) w.begin();
+        w.add_message(t, wr, 0, static_cast<std::int64_t>(k), k, k, bytes_of(plant_state(k)));
+        if (k % 100 == 99) {
+          w.commit();
+          committed = k + 1;
+        }
+      }
+    } catch (const SessionError& e) {
+      error = e.disk_full() ? "" : e.what();
+    }
+    if (!error.empty()) report("write: " + error);
+    try {
+      SessionReader r(path);
+      const auto check = r.integrity_check();
+      report(std::to_string(committed) + " " + std::to_string(r.message_count()) + " " + check);
+    } catch (const SessionError& e) {
+      report(std::string("read: ") + e.what());
+    }
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  fs::remove_all(dir);
+  std::uint64_t committed = 0, read_back = 0;
+  char check[16] = {};
+  ASSERT_EQ(std::sscanf(out.c_str(), "%lu %lu %15s", &committed, &read_back, check), 3) << out;
+  EXPECT_GT(committed, 100U) << out;
+  EXPECT_GE(read_back, committed) << "every committed message is in the file: " << out;
+  EXPECT_STREQ(check, "ok");
 }
 
 TEST(Types, FlattenAndJson) {

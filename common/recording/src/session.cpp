@@ -73,8 +73,20 @@ std::uint32_t be32(const unsigned char* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
 }
 
+/// What the file header says about the write-ahead log.
+struct FileFacts {
+  bool wal_mode = false;    ///< the header's read/write versions are 2: written in WAL mode
+  bool wal_beside = false;  ///< a non-empty <path>-wal exists
+  /// Why the content may be incomplete, for messages ("" when nothing is known).
+  std::string missing_log_hint(const std::string& path) const {
+    if (!wal_mode || wal_beside) return "";
+    return "; it was written in WAL mode and its write-ahead log " + path +
+           "-wal is not beside it (copy the -wal file with the session, or open it where it was recorded)";
+  }
+};
+
 /// Checks the SQLite file header: clear messages for what is not a session.
-void check_file(const std::string& path) {
+FileFacts check_file(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw SessionError(path + ": no such file");
   if (fs::is_directory(path, ec)) throw SessionError(path + ": is a directory, not a session file");
@@ -102,13 +114,20 @@ void check_file(const std::string& path) {
   if (page_size < 512 || (page_size & (page_size - 1)) != 0) {
     throw SessionError(path + ": corrupt session file (SQLite header: page size " + std::to_string(page_size) + ")");
   }
-  if (pages != 0 && change_counter == valid_for) {
+  FileFacts facts;
+  facts.wal_mode = h[18] == 2 && h[19] == 2;
+  facts.wal_beside = fs::exists(path + "-wal", ec) && fs::file_size(path + "-wal", ec) > 0 && !ec;
+  // With a write-ahead log beside it the main file's header is not the last
+  // word: a checkpoint cut short (a full disk, a killed recorder) leaves the
+  // header ahead of the pages, which SQLite still reads from the log.
+  if (pages != 0 && change_counter == valid_for && !facts.wal_beside) {
     const std::uint64_t expected = std::uint64_t{pages} * page_size;
     if (size < expected) {
       throw SessionError(path + ": truncated session file (" + std::to_string(size) + " bytes; its header says " +
-                         std::to_string(expected) + ")");
+                         std::to_string(expected) + ")" + facts.missing_log_hint(path));
     }
   }
+  return facts;
 }
 
 std::string rc_text(int rc) { return sqlite3_errstr(rc); }
@@ -314,7 +333,7 @@ struct SessionReader::Impl {
 
 SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  check_file(path);
+  const FileFacts facts = check_file(path);
   impl_->db = sql::Db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
   auto& db = impl_->db;
   impl_->guarded("reading the schema", [&] {
@@ -332,7 +351,7 @@ SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<I
       throw SessionError(path + ": not a session file (an SQLite database" +
                          (missing.empty() ? std::string(" with another application id")
                                           : " without the table(s) " + m) +
-                         ")");
+                         ")" + facts.missing_log_hint(path));
     }
     if (version > kSessionFormatVersion) {
       throw SessionError(path + ": session format " + std::to_string(version) + " is newer than this build reads (" +
