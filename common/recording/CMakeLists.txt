@@ -11,7 +11,8 @@ add_library(hil_recording
   src/mcap.cpp
   src/info.cpp
   src/replayer.cpp
-  src/compare.cpp)
+  src/compare.cpp
+  src/undecodable.cpp)
 hil_target_defaults(hil_recording)
 target_include_directories(hil_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(hil_recording PRIVATE HIL_VERSION="${PROJECT_VERSION}")

@@ -19,6 +19,7 @@
 #include "hil/recording/bounded_queue.h"
 #include "hil/recording/cdr.h"
 #include "hil/recording/compare.h"
+#include "hil/recording/csv_export.h"
 #include "hil/recording/mcap.h"
 #include "hil/recording/record_config.h"
 #include "hil/recording/run_join.h"
@@ -591,6 +592,54 @@ TEST(RunJoin, RowsPerFrameWithTheGainsRule) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i]), std::bit_cast<std::uint64_t>(b[i])) << sim::kRunColumns[i];
   }
+  fs::remove_all(dir);
+}
+
+/// Issue 20, case 12: an undecodable message is counted once across the
+/// per-topic CSV and run.csv, named by topic and id, and left out of MCAP
+/// (not copied silently).
+TEST(Export, UndecodableMessageCountedOnceAndNamed) {
+  const auto dir = temp_dir("undecodable");
+  const fs::path p = dir / "u.db3";
+  {
+    SessionWriter w(p.string(), {});
+    w.set_metadata("step_count", "3");
+    auto topic = [&](const char* name, const char* type) {
+      return w.add_topic(name, type, std::string(find_type(type)->resolved_idl()), qos_to_json({}));
+    };
+    const auto tt = topic("hil/plant_truth", "hil_idl::PlantTruth");
+    const auto ts = topic("hil/plant_state", "hil_idl::PlantState");
+    const auto td = topic("hil/force_demand", "hil_idl::ForceDemand");
+    const auto tc = topic("hil/valve_command", "hil_idl::ValveCommand");
+    w.begin();
+    std::int64_t t = 0;
+    for (std::uint64_t k = 0; k < 3; ++k) {
+      w.add_message(tt, 1, 0, ++t, k, k, encode_cdr(plant_truth(k)));
+      w.add_message(ts, 2, 0, ++t, k, k, encode_cdr(plant_state(k)));
+      w.add_message(td, 3, 0, ++t, k, k, encode_cdr(force_demand(k)));
+      if (k == 1) {
+        const std::vector<std::uint8_t> junk = {0x00, 0x01, 0x00, 0x00, 0x07};  // a CDR header and one byte
+        w.add_message(tc, 4, 0, ++t, k, k, junk);
+      } else {
+        w.add_message(tc, 4, 0, ++t, k, k, encode_cdr(valve_command(k)));
+      }
+    }
+    w.commit();
+    w.finalize();
+  }
+  SessionReader r(p.string());
+  const auto csv = export_csv(r, (dir / "csv").string(), {});
+  EXPECT_TRUE(csv.run_written);
+  EXPECT_EQ(csv.run.rows, 2U);
+  EXPECT_EQ(csv.undecodable.total(), 1U) << csv.undecodable.summary();
+  ASSERT_EQ(csv.undecodable.by_topic().count("hil/valve_command"), 1U);
+  EXPECT_NE(csv.undecodable.summary().find("hil/valve_command: 1"), std::string::npos) << csv.undecodable.summary();
+  // The id is the session's: the 8th message written.
+  EXPECT_NE(csv.undecodable.summary().find("message id 8)"), std::string::npos) << csv.undecodable.summary();
+  const auto mcap = export_mcap(r, (dir / "u.mcap").string(), {});
+  EXPECT_EQ(mcap.messages, 11U);
+  EXPECT_EQ(mcap.undecodable.total(), 1U);
+  EXPECT_EQ(mcap.undecodable.by_topic().count("hil/valve_command"), 1U);
   fs::remove_all(dir);
 }
 

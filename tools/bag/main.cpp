@@ -77,7 +77,10 @@ int main(int argc, char** argv) {
       } else if (!r.run_skipped.empty()) {
         spdlog::warn("no run.csv: {}", r.run_skipped);
       }
-      if (r.undecodable > 0) spdlog::warn("{} message(s) did not decode and were left out", r.undecodable);
+      if (!r.undecodable.empty()) {
+        spdlog::warn("CSV: {} message(s) did not decode as their topic's type and were left out: {}",
+                     r.undecodable.total(), r.undecodable.summary());
+      }
     }
     if (!mcap_out.empty()) {
       rec::McapExportOptions o;
@@ -85,6 +88,10 @@ int main(int argc, char** argv) {
       o.chunk_size = chunk_kb * 1024;
       const auto r = rec::export_mcap(session, mcap_out, o);
       spdlog::info("wrote {}: {} messages on {} channels in {} chunks", mcap_out, r.messages, r.channels, r.chunks);
+      if (!r.undecodable.empty()) {
+        spdlog::warn("MCAP: {} message(s) did not decode as their topic's type and were left out: {}",
+                     r.undecodable.total(), r.undecodable.summary());
+      }
     }
     return 0;
   } catch (const std::exception& e) {

@@ -84,7 +84,7 @@ CsvExportResult export_csv(const SessionReader& session, const std::string& dir,
         const TopicRecord* t = session.find_topic(m.topic_id);
         Out& o = outs.at(m.topic_id);
         if (!flatten(*t->type, m.data, fields)) {
-          ++result.undecodable;
+          result.undecodable.add(t->name, m.id);
           return true;
         }
         if (!o.header) {
@@ -128,7 +128,7 @@ CsvExportResult export_csv(const SessionReader& session, const std::string& dir,
       w.close();
       result.run_written = true;
       result.files.push_back(path);
-      result.undecodable += result.run.undecodable;
+      result.undecodable.merge(result.run.undecodable);
     }
   }
   return result;

@@ -386,14 +386,20 @@ McapExportResult export_mcap(const SessionReader& session, const std::string& pa
   w.add_metadata("hil.session", session.metadata());
   SessionReader::Range range;
   for (const auto* t : topics) range.topic_ids.push_back(t->id);
+  McapExportResult r;
+  std::vector<Field> fields;
   session.for_each_message(range, [&](const MessageRecord& m) {
+    const TopicRecord* t = session.find_topic(m.topic_id);
+    if (t->type != nullptr && !flatten(*t->type, m.data, fields)) {
+      r.undecodable.add(t->name, m.id);
+      return true;
+    }
     w.write_message(channel_of.at(m.topic_id), static_cast<std::uint32_t>(m.sequence),
                     static_cast<std::uint64_t>(std::max<std::int64_t>(0, m.reception_ns)),
                     static_cast<std::uint64_t>(std::max<std::int64_t>(0, m.source_ns)), m.data);
     return true;
   });
   w.close();
-  McapExportResult r;
   r.messages = w.message_count();
   r.chunks = w.chunk_count();
   r.channels = static_cast<std::uint32_t>(topics.size());

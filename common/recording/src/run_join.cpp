@@ -100,35 +100,39 @@ JoinCounts join_run(const SessionReader& session, const JoinParams& params,
     p.have = static_cast<std::uint8_t>(p.have | bit);
   };
 
+  auto bad = [&](const MessageRecord& m) {
+    const TopicRecord* t = session.find_topic(m.topic_id);
+    counts.undecodable.add(t != nullptr ? t->name : "topic id " + std::to_string(m.topic_id), m.id);
+  };
   session.for_each_message(range, [&](const MessageRecord& m) {
     if (m.topic_id == truth_t.id) {
       hil_idl::PlantTruth s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       const PlantTruth v = transport::from_idl(s);
       put(v.stamp.frame_seq, kTruth, [&](Partial& p) { p.truth = v; });
     } else if (m.topic_id == state_t.id) {
       hil_idl::PlantState s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       const PlantState v = transport::from_idl(s);
       put(v.stamp.frame_seq, kState, [&](Partial& p) { p.state = v; });
     } else if (m.topic_id == demand_t.id) {
       hil_idl::ForceDemand s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       const ForceDemand v = transport::from_idl(s);
       put(v.stamp.frame_seq, kDemand, [&](Partial& p) { p.demand = v; });
     } else if (m.topic_id == command_t.id) {
       hil_idl::ValveCommand s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       const ValveCommand v = transport::from_idl(s);
       put(v.stamp.frame_seq, kCommand, [&](Partial& p) { p.command = v; });
     } else if (gains_t != nullptr && m.topic_id == gains_t->id) {
       hil_idl::Gains s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       gains.push_back(transport::from_idl(s));
       ++counts.gains_sets;
     } else if (status_t != nullptr && m.topic_id == status_t->id) {
       hil_idl::RigStatus s;
-      if (!decode_cdr(m.data, s)) return ++counts.undecodable, true;
+      if (!decode_cdr(m.data, s)) return bad(m), true;
       if (s.process().to_string() != params.plant_process) return true;
       const bool safe = s.state() == hil_idl::PROCESS_SAFE_STATE;
       if (safe != plant_safe && s.state() != hil_idl::PROCESS_STARTING) {

@@ -31,7 +31,7 @@ struct CsvExportResult {
   bool run_written = false;
   std::string run_skipped;          ///< why run.csv was not written ("" if it was or was not asked for)
   JoinCounts run;
-  std::uint64_t undecodable = 0;    ///< messages whose bytes did not decode (left out)
+  UndecodableLog undecodable;       ///< messages whose bytes did not decode (left out), each once
 };
 
 /// Creates `dir` if needed. @throws UnknownTopicError, SessionError, std::runtime_error (output)

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "hil/recording/session.h"
+#include "hil/recording/undecodable.h"
 
 namespace hil::recording {
 
@@ -117,6 +118,9 @@ struct McapExportOptions {
 
 struct McapExportResult {
   std::uint64_t messages = 0;
+  /// Messages of a known type whose bytes do not decode as it: left out (an
+  /// MCAP reader would fail on them), named by the caller's warning.
+  UndecodableLog undecodable;
   std::uint32_t chunks = 0;
   std::uint32_t channels = 0;
 };

@@ -25,6 +25,7 @@
 
 #include "hil/core/signals.h"
 #include "hil/recording/session.h"
+#include "hil/recording/undecodable.h"
 #include "hil/sim/run_row.h"
 
 namespace hil::recording {
@@ -47,7 +48,7 @@ struct JoinCounts {
   std::uint64_t incomplete = 0;   ///< frames missing a part (not in the output)
   std::uint64_t duplicates = 0;   ///< a second sample of a topic for a frame (ignored)
   std::uint64_t gains_sets = 0;
-  std::uint64_t undecodable = 0;  ///< messages whose bytes did not decode
+  UndecodableLog undecodable;     ///< messages whose bytes did not decode (left out)
 };
 
 /// Calls `sink` with every complete row in frame order.
