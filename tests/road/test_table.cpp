@@ -160,6 +160,18 @@ TEST(TableRoad, MissingFileIsAClearError) {
   }
 }
 
+TEST(TableRoad, DirectoryIsNamedAsADirectory) {
+  const std::string path = fs::temp_directory_path().string();
+  try {
+    (void)load_road_table(path);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("is a directory"), std::string::npos) << m;
+  }
+}
+
 TEST(TableRoad, FactoryLoadsTheFile) {
   const TempCsv f("factory", "t,z_r\n0,0\n1,0.02\n");
   RoadParams p;
