@@ -276,6 +276,44 @@ TEST(Launch, RecordBlockRecordsTheRun) {
   fs::remove_all(dir);
 }
 
+/// Issue 20, case 10: an observer's death does not stop the rig. SIGKILL of
+/// the recorder mid-run: every row is still collected, the result is
+/// degraded naming the recorder (exit 3), and the session it left opens
+/// (unfinalized) with what it had recorded.
+TEST(Launch, KilledRecorderLeavesTheRigRunning) {
+  ShmWatch shm({214});
+  const auto dir = temp_dir("killed_recorder");
+  std::string text = read_file(kDefaultRig);
+  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
+  text += "\nrecord:\n  enabled: true\n  file: " + (dir / "session.db3").string() + "\n";
+  write_file(dir / "rig.yaml", text);
+  Process p(launch((dir / "rig.yaml").string(), 214,
+                   {"--set", "scenario.duration=4", "--progress", "0.3", "--out", (dir / "rig.csv").string()}),
+            dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
+  const std::string out0 = p.output();
+  const auto at = out0.find("started recorder (pid ");
+  ASSERT_NE(at, std::string::npos) << out0;
+  const pid_t recorder = static_cast<pid_t>(std::stol(out0.substr(at + 22)));
+  ::kill(recorder, SIGKILL);
+  const int code = p.wait(120s);
+  const std::string out = p.output();
+  EXPECT_EQ(code, 3) << out;
+  EXPECT_NE(out.find("observer process 'recorder' failed (signal 9"), std::string::npos) << out;
+  EXPECT_NE(out.find("rows: 4000 of 4000 collected"), std::string::npos) << "the rig ran to the end\n" << out;
+  EXPECT_NE(out.find("result: degraded"), std::string::npos) << out;
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  const auto info = run({bin("hil-bag"), "info", (dir / "session.db3").string(), "--json"}, dir / "info.log");
+  ASSERT_EQ(info.code, 0) << info.output;
+  const auto j = nlohmann::json::parse(info.output.substr(info.output.find('{')));
+  EXPECT_FALSE(j["finalized"].get<bool>());
+  EXPECT_GT(j["messages"].get<std::uint64_t>(), 0U) << info.output;
+  EXPECT_EQ(join(shm.orphans()), "") << "left by the killed recorder\n" << out;
+  fs::remove_all(dir);
+}
+
 TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
   ShmWatch shm({213});
   const auto dir = temp_dir("monitor_summary");

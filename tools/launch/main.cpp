@@ -63,6 +63,8 @@ constexpr int kLockstepObserverDepth = 4096;
 constexpr const char* kRecorderName = "recorder";
 /// The process hil launch adds for --monitor-summary.
 constexpr const char* kMonitorName = "monitor";
+/// Restarts of the launcher's own monitor after a failure (it only watches).
+constexpr int kObserverMaxRestarts = 3;
 
 bool is_executable(const fs::path& p) { return fs::is_regular_file(p) && ::access(p.c_str(), X_OK) == 0; }
 
@@ -193,7 +195,7 @@ int main(int argc, char** argv) {
     // Processes the launcher adds itself, started first, under names a rig
     // file must leave free.
     auto add_own_process = [&](const char* name, const char* executable, std::vector<std::string> args,
-                               const char* taken_by) {
+                               const char* taken_by, int max_restarts) {
       for (const auto& p : rig.processes) {
         if (p.name == name) {
           throw hil::ConfigError(rig.source + ": processes." + name + ": the name is taken by " + taken_by +
@@ -204,6 +206,10 @@ int main(int argc, char** argv) {
       own.name = name;
       own.executable = executable;
       own.args = std::move(args);
+      if (max_restarts > 0) {
+        own.restart = hil::rig::RestartPolicy::on_failure;
+        own.max_restarts = max_restarts;
+      }
       rig.processes.insert(rig.processes.begin(), std::move(own));
     };
     // `record: {enabled: true, ...}`: hil-record joins the rig as process
@@ -212,7 +218,10 @@ int main(int argc, char** argv) {
     if (rig.record && !rig.record.IsNull()) {
       const auto rc = hil::recording::RecordConfig::parse(rig.record, rig.source);
       if (rc.enabled) {
-        add_own_process(kRecorderName, "hil-record", {}, "record.enabled");
+        // Never restarted: a second hil-record would start a second session
+        // file; the first keeps everything up to the failure (it opens as an
+        // unfinalized session) and the run's result says so.
+        add_own_process(kRecorderName, "hil-record", {}, "record.enabled", 0);
         records = true;
       }
     }
@@ -226,7 +235,7 @@ int main(int argc, char** argv) {
     if (!monitor_summary.empty()) {
       std::vector<std::string> args = {"--quiet", "--plain", "--summary-out", fs::absolute(monitor_summary).string()};
       if (rig.mode == hil::rig::TimingMode::lockstep) args.insert(args.end(), {"--nice", "0"});
-      add_own_process(kMonitorName, "hil-monitor", std::move(args), "--monitor-summary");
+      add_own_process(kMonitorName, "hil-monitor", std::move(args), "--monitor-summary", kObserverMaxRestarts);
     }
     // Passive readers every writer waits for (so they see frame 0): the
     // collector and the recorder.
@@ -250,6 +259,7 @@ int main(int argc, char** argv) {
       // Auxiliary (never ends on its own; stopped once the rig's processes are done):
       // a program that is not ours, the discovery server and the monitor.
       s.rig_service = hil_program && file != "hil-discovery-server" && file != "hil-monitor";
+      s.observer = file == "hil-record" || file == "hil-monitor";
       if (hil_program) {
         s.args = {"--rig", rig_abs, "--name", p.name};
         for (const auto& o : overrides) s.args.insert(s.args.end(), {"--set", o});
@@ -294,6 +304,7 @@ int main(int argc, char** argv) {
   enum class Phase { running, finishing, stopping };
   Phase phase = Phase::running;
   std::vector<std::string> failures;
+  std::vector<std::string> observer_failures;
   std::string end_reason;
   int stop_sig = 0;
   const auto grace = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
@@ -386,6 +397,14 @@ int main(int argc, char** argv) {
                               : " (max_restarts 0)";
       } else {
         why += " (restart: never)";
+      }
+      if (c.spec.observer && phase == Phase::running) {
+        // Outside the loop: the rig runs on; the result says what is missing.
+        why = "observer " + why + " at t = " + fmt::format("{:.2f}", observer.last_t_s()) +
+              " s: the rig ran on without it";
+        observer_failures.push_back(why);
+        spdlog::warn("{}", why);
+        continue;
       }
       failures.push_back(why);
       spdlog::error("{}", why);
@@ -593,6 +612,7 @@ int main(int argc, char** argv) {
   facts.interrupted = interrupted;
   facts.stop_signal = stop_sig;
   facts.failures = failures;
+  facts.observer_failures = observer_failures;
   for (const auto& c : sup.children()) facts.restarts += c.restarts;
   facts.safe_state_entries = safe_entries;
   for (const auto& [name, r] : reports) facts.rejected_inputs += r.seen ? r.last.rejected_inputs() : 0;

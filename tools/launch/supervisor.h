@@ -25,6 +25,10 @@ struct ChildSpec {
   int max_restarts = 0;
   bool rig_service = true;        ///< a rig process: the run ends when every one of them is done
                                   ///< (false: auxiliary, e.g. a discovery server: stopped after them)
+  /// Outside the loop (hil-record, hil-monitor): no loop topic waits for it
+  /// once the run is going, so its failure degrades the run instead of
+  /// stopping it.
+  bool observer = false;
 };
 
 /// How a child's last run ended.

@@ -9,7 +9,8 @@
 ///                 process restarted, the plant's safe state was
 ///                 entered, processes rejected input samples (forged,
 ///                 non-finite, a foreign writer, frames out of the
-///                 window), frames of a real-time run have no row
+///                 window), frames of a real-time run have no row,
+///                 an observer (recorder, monitor) failed
 ///   ok            none of these                                     exit 0
 ///
 /// Precedence top to bottom. Every reason is listed, so a degraded run says why.
@@ -29,6 +30,7 @@ struct RunFacts {
   std::uint64_t safe_state_entries = 0;
   std::uint64_t rejected_inputs = 0;       ///< input samples the processes rejected
   std::uint64_t incomplete_rows = 0;       ///< frames without a complete row (real time)
+  std::vector<std::string> observer_failures;  ///< observers (recorder, monitor) that failed; the rig ran on
 };
 
 enum class RunResult { ok, degraded, failed, interrupted };
