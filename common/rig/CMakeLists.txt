@@ -14,7 +14,8 @@ add_library(hil_rig
   src/controller_shell.cpp
   src/run_collector.cpp
   src/fault_injection.cpp
-  src/type_objects.cpp)
+  src/type_objects.cpp
+  src/rig_identity.cpp)
 hil_target_defaults(hil_rig)
 target_include_directories(hil_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rig

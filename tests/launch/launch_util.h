@@ -10,6 +10,7 @@
 //   209 Deploy.SingleHostRig                  210 Deploy.MultiHostUdpRigOnLoopback
 //   211 Bench.QuickRunReportsEveryFigure       212 Launch.RecordBlockRecordsTheRun
 //   213 Launch.MonitorSummaryIsWrittenBesideTheRun  214 Launch.KilledRecorderLeavesTheRigRunning
+//   215 Launch.SecondRigOnTheDomainIsRefused
 // UDP ports of the DAQ link: 66x0/66x1 per test; discovery server 11830.
 
 #include <fcntl.h>

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <thread>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "launch_util.h"
@@ -311,6 +313,54 @@ TEST(Launch, KilledRecorderLeavesTheRigRunning) {
   EXPECT_FALSE(j["finalized"].get<bool>());
   EXPECT_GT(j["messages"].get<std::uint64_t>(), 0U) << info.output;
   EXPECT_EQ(join(shm.orphans()), "") << "left by the killed recorder\n" << out;
+  fs::remove_all(dir);
+}
+
+/// Issue 20, case 4: two rigs on one domain. B starts while A runs: B
+/// refuses (exit 1, names A's processes, starts nothing) and A's run is
+/// untouched (bit for bit hil sim). Then two launches 0.3 s apart: whichever
+/// ends "ok" has exactly hil sim's rows; any other names the second rig.
+TEST(Launch, SecondRigOnTheDomainIsRefused) {
+  ShmWatch shm({215});
+  const auto dir = temp_dir("two_rigs");
+  const auto s = run({bin("hil-sim"), "--config", src("configs/scenarios/paper_road1.yaml"), "--set", "duration=2",
+                      "--out", (dir / "sim.csv").string()},
+                     dir / "sim.log");
+  ASSERT_EQ(s.code, 0) << s.output;
+  const std::string sim_csv = read_file(dir / "sim.csv");
+  auto rig_args = [&](const std::string& name) {
+    return launch(kDefaultRig, 215,
+                  {"--set", "scenario.duration=2", "--progress", "0.2", "--out", (dir / (name + ".csv")).string()});
+  };
+  {
+    Process a(rig_args("a"), dir / "a.log");
+    ASSERT_TRUE(a.wait_for_output("progress: step", 60s)) << a.output();
+    const auto b = run(rig_args("b"), dir / "b.log");
+    EXPECT_EQ(b.code, 1) << b.output;
+    EXPECT_NE(b.output.find("another rig runs on domain 215"), std::string::npos) << b.output;
+    EXPECT_NE(b.output.find("' of rig "), std::string::npos) << "names A's processes and rig id\n" << b.output;
+    EXPECT_EQ(b.output.find("started plant"), std::string::npos) << "B started nothing\n" << b.output;
+    EXPECT_EQ(a.wait(120s), 0) << a.output();
+    EXPECT_TRUE(read_file(dir / "a.csv") == sim_csv) << "A's run was disturbed";
+  }
+  {
+    Process a(rig_args("a2"), dir / "a2.log");
+    std::this_thread::sleep_for(300ms);
+    Process b(rig_args("b2"), dir / "b2.log");
+    const int ca = a.wait(120s), cb = b.wait(120s);
+    int refused = 0;
+    for (const auto& [code, name, out] : {std::tuple{ca, std::string("a2"), a.output()}, std::tuple{cb, std::string("b2"), b.output()}}) {
+      if (code == 0) {
+        EXPECT_TRUE(read_file(dir / (name + ".csv")) == sim_csv) << name << " reported ok with a disturbed run\n" << out;
+      } else {
+        EXPECT_EQ(code, 1) << out;
+        EXPECT_NE(out.find("another rig runs on domain 215"), std::string::npos) << out;
+        ++refused;
+      }
+    }
+    EXPECT_GE(refused, 1) << "two rigs ran on one domain unnoticed";
+  }
+  EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);
 }
 

@@ -158,6 +158,7 @@ inline hil_idl::RigStatus rig_status(std::uint64_t k) {
   s.rejected_inputs(k + 1);
   s.held_cycles(k + 2);
   s.detail(text(k + 3, 256));
+  s.rig_id(0x5a5a000000000000ULL + k);
   return s;
 }
 

@@ -139,6 +139,7 @@ class SampleMaker {
     s.cycle_count(u64()); s.last_command_seq(u64()); s.deadline_missed(u64());
     s.samples_lost(u64()); s.rejected_inputs(u64()); s.held_cycles(u64());
     s.detail(text(255));
+    s.rig_id(u64());
     return s;
   }
   hil_idl::Health health() {

@@ -33,10 +33,12 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "hil/app/app.h"
 #include "hil/recording/record_config.h"
 #include "hil/rig/rig.h"
+#include "hil/rig/rig_identity.h"
 #include "hil/sim/report.h"
 #include "verdict.h"
 #include "observer.h"
@@ -63,6 +65,9 @@ constexpr int kLockstepObserverDepth = 4096;
 constexpr const char* kRecorderName = "recorder";
 /// The process hil launch adds for --monitor-summary.
 constexpr const char* kMonitorName = "monitor";
+/// How long the launcher listens for another rig's RigStatus before starting
+/// its own processes (local discovery takes well under this).
+constexpr int kForeignRigLookMs = 500;
 /// Restarts of the launcher's own monitor after a failure (it only watches).
 constexpr int kObserverMaxRestarts = 3;
 
@@ -187,8 +192,12 @@ int main(int argc, char** argv) {
   const bool collect = !no_collect;
   const std::string plant_name = plant_process(rig);
   bool records = false;  // record.enabled: hil-record runs as process "recorder"
+  // This launch's id (rig_identity.h), in every child's environment and RigStatus.
+  const std::uint64_t rig_id = hil::rig::new_rig_id();
   try {
     hil::app::setup_logging("launch", log_level);
+    // Before any participant: the launcher's own RigStatus carries it too.
+    ::setenv(hil::rig::kRigIdEnvironment, hil::rig::rig_id_text(rig_id).c_str(), 1);
     hil::app::install_stop_handlers();
     std::signal(SIGPIPE, SIG_IGN);
     if (rig.processes.empty()) throw hil::ConfigError(rig.source + ": processes: the rig has no process to launch");
@@ -287,6 +296,7 @@ int main(int argc, char** argv) {
     oo.csv_path = out_csv;
     oo.loop_latency = loop_latency;
     oo.plant_name = plant_name;
+    oo.rig_id = rig_id;
     observer_storage.emplace(rig, oo);
   } catch (const std::exception& e) {
     std::cerr << "hil launch: error:\n" << e.what() << (std::string(e.what()).ends_with("\n") ? "" : "\n");
@@ -332,9 +342,33 @@ int main(int argc, char** argv) {
     for (auto& r : restart_at) r.reset();
   };
 
+  // Another rig on this domain (issue 20, case 4): its processes' RigStatus
+  // is transient-local and periodic, so a fresh reader sees it within the
+  // discovery time; look before starting anything, and keep looking.
+  spdlog::info("rig id {} (HIL_RIG_ID of every process)", hil::rig::rig_id_text(rig_id));
+  auto check_foreign_rigs = [&]() {
+    const auto foreign = observer.foreign_rigs();
+    if (foreign.empty()) return false;
+    std::string why = "another rig runs on domain " + std::to_string(rig.domain_id) + ":";
+    for (const auto& f : foreign) why += " " + f + ";";
+    why.pop_back();
+    why += " (give this rig its own domain_id)";
+    failures.push_back(why);
+    spdlog::error("{}", why);
+    return true;
+  };
+  const auto look_until = Clock::now() + std::chrono::milliseconds(kForeignRigLookMs);
+  while (Clock::now() < look_until && observer.foreign_rigs().empty() && !hil::app::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // One seen: the rest of that rig arrives within the same discovery round.
+  if (!observer.foreign_rigs().empty()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const bool foreign_at_start = check_foreign_rigs();
+  bool foreign_reported = foreign_at_start;
+
   observer.start();
   try {
-    for (std::size_t i = 0; i < specs.size(); ++i) {
+    for (std::size_t i = 0; i < specs.size() && !foreign_at_start; ++i) {
       sup.start(i);
       spdlog::info("started {} (pid {}): {}", specs[i].name, sup.children()[i].pid, specs[i].path);
     }
@@ -424,6 +458,10 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (!foreign_reported && phase != Phase::stopping && check_foreign_rigs()) {
+      foreign_reported = true;
+      enter_stopping("another rig on the domain");
+    }
     if (hil::app::stop_requested() && phase != Phase::stopping) {
       stop_sig = hil::app::stop_signal();
       enter_stopping(stop_sig != 0 ? std::string("signal ") + ::strsignal(stop_sig) : "stop requested");

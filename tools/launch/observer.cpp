@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "hil/rig/rig_identity.h"
+
 namespace hil::launch {
 
 LatencyStats latency_stats(std::vector<std::int64_t> ns, std::int64_t period_ns) {
@@ -56,7 +58,23 @@ RigObserver::RigObserver(const rig::RigConfig& rig, Options options)
       rig::observer_qos(rig_.qos_of(rig::Topic::rig_status), 256),
       [this](const hil_idl::RigStatus& s, const transport::SampleMeta&) {
         std::lock_guard lock(mutex_);
-        ProcessReport& r = processes_[s.process().to_string()];
+        const std::string name = s.process().to_string();
+        // A launcher (ours, or one that refused to start its rig) only watches.
+        if (name == options_.participant_name) return;
+        const bool ours_by_name = std::any_of(rig_.processes.begin(), rig_.processes.end(),
+                                              [&](const rig::ProcessConfig& pc) { return pc.name == name; });
+        const bool other_id = s.rig_id() != 0 && s.rig_id() != options_.rig_id;
+        if (!ours_by_name || other_id) {
+          const std::string key = name + "@" + rig::rig_id_text(s.rig_id());
+          if (foreign_.count(key) == 0) {
+            foreign_[key] = "process '" + name + "' of " +
+                            (s.rig_id() != 0 ? "rig " + rig::rig_id_text(s.rig_id())
+                                             : std::string("no launch (started by hand)")) +
+                            (ours_by_name ? "" : ", a name this rig does not have");
+          }
+          return;  // never counted as one of ours
+        }
+        ProcessReport& r = processes_[name];
         const bool was_safe = r.seen && r.last.state() == hil_idl::PROCESS_SAFE_STATE;
         if (s.state() == hil_idl::PROCESS_SAFE_STATE && !was_safe) {
           ++r.safe_entries;
@@ -156,6 +174,13 @@ std::optional<LatencyStats> RigObserver::latency() const {
   if (!latency_r_) return std::nullopt;
   std::lock_guard lock(mutex_);
   return latency_stats(latency_ns_, static_cast<std::int64_t>(std::llround(rig_.period_s() * 1e9)));
+}
+
+std::vector<std::string> RigObserver::foreign_rigs() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& [key, sentence] : foreign_) out.push_back(sentence);
+  return out;
 }
 
 }  // namespace hil::launch

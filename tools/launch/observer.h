@@ -52,6 +52,7 @@ class RigObserver {
     bool loop_latency = false;   ///< measure the loop latency of every cycle
     std::string plant_name = "plant";
     std::string participant_name = "launch";
+    std::uint64_t rig_id = 0;    ///< this launch's id (rig_identity.h): another one is a second rig
   };
 
   /// Creates the participant and every reader (before the children start).
@@ -72,6 +73,9 @@ class RigObserver {
   bool shutdown_seen() const noexcept { return shutdown_seen_.load(); }
   std::string shutdown_reason() const;
   std::map<std::string, ProcessReport> processes() const;
+  /// RigStatus reports of another rig on the domain (another non-zero rig id,
+  /// or a process name this rig does not have), one sentence per process.
+  std::vector<std::string> foreign_rigs() const;
   /// The reports as they were when the plant's SHUTDOWN arrived (the run's
   /// own counts, before the shutdown phase); empty if it never did.
   std::map<std::string, ProcessReport> processes_at_end_of_run() const;
@@ -106,6 +110,7 @@ class RigObserver {
   mutable std::mutex mutex_;
   std::map<std::string, ProcessReport> processes_;
   std::map<std::string, ProcessReport> processes_at_end_;
+  std::map<std::string, std::string> foreign_;  ///< "<process>@<rig id>" -> sentence
   std::string shutdown_reason_;
   std::vector<std::int64_t> latency_ns_;
   std::atomic<bool> shutdown_seen_{false};

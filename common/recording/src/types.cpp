@@ -148,6 +148,7 @@ void walk_fields(const hil_idl::RigStatus& s, FieldSink& f) {
   f.u64("rejected_inputs", s.rejected_inputs());
   f.u64("held_cycles", s.held_cycles());
   f.text("detail", s.detail().to_string());
+  f.u64("rig_id", s.rig_id());
 }
 
 void walk_counts(std::string_view name, const std::vector<hil_idl::TopicCount>& v, FieldSink& f) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hil/rig/rig_identity.h"
 #include "hil/sim/simulator.h"
 #include "hil/transport/convert.h"
 
@@ -31,7 +32,8 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
       tuned_(rig.scenario.controller.uses_tuner()),
       guard_(rig.scenario.controller.gains),
       inbox_(guard_, std::size_t{1} << 16),
-      commands_(rig.scenario.plant.actuator.spool_stroke_m, options_.window) {
+      commands_(rig.scenario.plant.actuator.spool_stroke_m, options_.window),
+      rig_id_(rig_id_from_environment()) {
   register_type_objects();
   participant_ = std::make_unique<transport::Participant>(rig_.participant(options_.name));
   const std::int32_t d = options_.reader_depth;
@@ -100,6 +102,7 @@ bool RunCollector::readers_matched() const noexcept {
 void RunCollector::announce(hil_idl::ProcessState state, const char* detail) {
   hil_idl::RigStatus s;
   s.process(options_.name);
+  s.rig_id(rig_id_);
   s.state(state);
   s.detail(detail);
   s.cycle_count(counts_.rows);

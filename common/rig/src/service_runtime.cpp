@@ -1,4 +1,5 @@
 #include "hil/rig/service_runtime.h"
+#include "hil/rig/rig_identity.h"
 
 #include <spdlog/spdlog.h>
 
@@ -123,6 +124,7 @@ void ServiceRuntime::setup(const std::vector<std::string>& sets) {
   }
 
   status_.process(name_);
+  status_.rig_id(rig_id_from_environment());
   health_.process(name_);
   proc_last_ = read_proc_self();
   set_state(hil_idl::PROCESS_STARTING, "waiting for peers");

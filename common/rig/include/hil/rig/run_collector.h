@@ -185,6 +185,7 @@ class RunCollector {
   std::uint64_t truths_ = 0;  ///< plant truth samples taken (the plant is stepping)
   std::uint64_t newest_truth_ = 0;  ///< frame of the newest plant truth (the plant's clock as seen here)
   CommandIntake commands_;
+  std::uint64_t rig_id_ = 0;  ///< HIL_RIG_ID, in its RigStatus (rig_identity.h)
   std::chrono::steady_clock::time_point last_announce_{};
   CollectorCounts counts_;
 };
