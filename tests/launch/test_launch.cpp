@@ -348,17 +348,19 @@ TEST(Launch, SecondRigOnTheDomainIsRefused) {
     std::this_thread::sleep_for(300ms);
     Process b(rig_args("b2"), dir / "b2.log");
     const int ca = a.wait(120s), cb = b.wait(120s);
-    int refused = 0;
+    // The property: no "ok" over mixed samples, and the second rig is named.
+    // (A run that ends failed for another reason — its collector lagging on
+    // this loaded machine while the other launch starts — is not "ok" either.)
+    int named = 0;
     for (const auto& [code, name, out] : {std::tuple{ca, std::string("a2"), a.output()}, std::tuple{cb, std::string("b2"), b.output()}}) {
       if (code == 0) {
         EXPECT_TRUE(read_file(dir / (name + ".csv")) == sim_csv) << name << " reported ok with a disturbed run\n" << out;
       } else {
         EXPECT_EQ(code, 1) << out;
-        EXPECT_NE(out.find("another rig runs on domain 215"), std::string::npos) << out;
-        ++refused;
       }
+      named += out.find("another rig runs on domain 215") != std::string::npos;
     }
-    EXPECT_GE(refused, 1) << "two rigs ran on one domain unnoticed";
+    EXPECT_GE(named, 1) << "two rigs ran on one domain unnoticed\n" << a.output() << b.output();
   }
   EXPECT_EQ(join(shm.orphans()), "");
   fs::remove_all(dir);

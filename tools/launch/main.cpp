@@ -366,7 +366,7 @@ int main(int argc, char** argv) {
   const bool foreign_at_start = check_foreign_rigs();
   bool foreign_reported = foreign_at_start;
 
-  observer.start();
+  if (!foreign_at_start) observer.start();  // refused: the other rig's rows are not ours to collect
   try {
     for (std::size_t i = 0; i < specs.size() && !foreign_at_start; ++i) {
       sup.start(i);

@@ -175,6 +175,7 @@ bool ServiceRuntime::wait_for_peers_ready() {
   std::set<std::string> missing(rig_.timing.wait_for.begin(), rig_.timing.wait_for.end());
   missing.erase(name_);
   std::set<std::string> observers;
+  std::set<std::string> foreign;
   const std::size_t want_observers = static_cast<std::size_t>(std::max(0, rig_.timing.observers));
   const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
   hil_idl::RigStatus s;
@@ -183,6 +184,15 @@ bool ServiceRuntime::wait_for_peers_ready() {
   while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
     if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
       const std::string who = s.process().to_string();
+      // Another launch's process or observer on this domain is not a peer of
+      // ours, whatever its name (rig_identity.h; the launcher names it).
+      const std::uint64_t own_id = status_.rig_id();
+      if (s.rig_id() != 0 && own_id != 0 && s.rig_id() != own_id) {
+        if (foreign.insert(who + "@" + rig_id_text(s.rig_id())).second) {
+          spdlog::warn("RigStatus of '{}' of another rig ({}) on this domain: not a peer", who, rig_id_text(s.rig_id()));
+        }
+        continue;
+      }
       if (s.state() == hil_idl::PROCESS_RUNNING || s.state() == hil_idl::PROCESS_DEGRADED) {
         if (missing.erase(who) > 0) spdlog::info("peer '{}' ready", who);
         if (s.detail().to_string().rfind(std::string(kObserverDetailPrefix), 0) == 0 && observers.insert(who).second) {
