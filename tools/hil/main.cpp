@@ -27,6 +27,7 @@ constexpr Command kCommands[] = {
     {"bench", "benchmarks against baselines measured in the same run"},
     {"plot", "PNG figures from run CSVs"},
     {"table", "metrics JSON files side by side, with ratios to a reference run"},
+    {"fuzz", "mutation campaigns over the scenario, rig and session parsers (no crash, only named errors)"},
     {"report", "regenerate docs/results.md from the scenario matrix"},
     {"train", "collect data and train the fuzzy gain tuner"},
 };

@@ -33,7 +33,9 @@ std::string key_text(const YAML::Node& k) { return k.IsScalar() ? k.Scalar() : "
 
 /// Every key that appears twice in one map, anywhere in `n` (yaml-cpp keeps
 /// each pair of a mapping but looks up only the first: the second would be
-/// silently ignored).
+/// silently ignored), and every key that is not a plain name (a map, a
+/// sequence or null as a key: no config key is one, and yaml-cpp would throw
+/// its own unnamed exception at the first lookup that meets it).
 void find_duplicate_keys(const YAML::Node& n, const std::string& path, Problems& out) {
   if (n.IsMap()) {
     std::vector<std::pair<std::string, int>> seen;  // key, line (1-based)
@@ -41,6 +43,13 @@ void find_duplicate_keys(const YAML::Node& n, const std::string& path, Problems&
       const std::string key = key_text(kv.first);
       const std::string full = path.empty() ? key : path + "." + key;
       const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar() || kv.first.Scalar().empty()) {
+        const char* what = kv.first.IsMap() ? "a map" : kv.first.IsSequence() ? "a sequence" : "null";
+        out.push_back({path.empty() ? "<top level>" : path, scalar_text(kv.second),
+                       std::string("key at line ") + std::to_string(line) + " is " + what +
+                           ": every key must be a plain name"});
+        continue;
+      }
       bool dup = false;
       for (const auto& [k, first_line] : seen) {
         if (k != key) continue;
