@@ -62,6 +62,20 @@ TEST_F(ConfigBounds, DuplicateKeyInAnOverrideValueIsAnError) {
   EXPECT_TRUE(has(e, "--set vehicle") && has(e, "m_s") && has(e, "duplicate key")) << e;
 }
 
+/// Found by hil fuzz: a key that is a map or null (an anchor with no key)
+/// made yaml-cpp throw its own exceptions (bad conversion, invalid node)
+/// with no file name; now a config error naming the file, map and line.
+TEST_F(ConfigBounds, KeyThatIsNotAPlainNameIsNamed) {
+  std::string e = error_of("duration: 1\ncontroller:\n  {}: fixed\n");
+  EXPECT_TRUE(has(e, path_ + ": controller")) << e;
+  EXPECT_TRUE(has(e, "key at line 3 is a map")) << e;
+  e = error_of("duration: 1\nroad:\n  type: bump\n  &a : 72\n");
+  EXPECT_TRUE(has(e, path_ + ": road")) << e;
+  EXPECT_TRUE(has(e, "key at line 4 is null")) << e;
+  e = error_of("[1, 2]: x\n");
+  EXPECT_TRUE(has(e, "<top level>") && has(e, "is a sequence")) << e;
+}
+
 TEST_F(ConfigBounds, PlantStepHasALowerBound) {
   const std::string e = error_of("sim:\n  plant_step: 1e-12\n");
   EXPECT_TRUE(has(e, path_) && has(e, "sim.plant_step") && has(e, "[1e-7, 0.01] s")) << e;
