@@ -27,7 +27,8 @@
 #error "test_fuzzy must be compiled with EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
-#if defined(__GLIBC__)
+// Not under AddressSanitizer: it owns malloc itself (replacing it crashes at start-up).
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -76,6 +77,16 @@ void free(void* p) noexcept { __libc_free(p); }
 namespace hil::fuzzy {
 namespace {
 
+// Without the counter every count below would be 0: skip rather than pass.
+class NoAlloc : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#ifndef HIL_COUNTS_ALLOCATIONS
+    GTEST_SKIP() << "the malloc counter needs glibc and no AddressSanitizer (which replaces malloc itself)";
+#endif
+  }
+};
+
 // Runs `f` with both guards armed; returns the number of heap allocations.
 template <class F>
 long allocations_in(F&& f) {
@@ -94,7 +105,7 @@ long allocations_in(F&& f) {
 #endif
 }
 
-TEST(NoAlloc, CounterWorks) {
+TEST_F(NoAlloc, CounterWorks) {
 #ifdef HIL_COUNTS_ALLOCATIONS
   // The proof below is only worth something if the counter sees allocations.
   const long n = allocations_in([] {
@@ -105,12 +116,10 @@ TEST(NoAlloc, CounterWorks) {
     EXPECT_EQ(v[3] + e(3), 2.0);
   });
   EXPECT_GE(n, 2);
-#else
-  GTEST_SKIP() << "allocation counter needs glibc";
 #endif
 }
 
-TEST(NoAlloc, EvaluateGradientAndTunerUpdate) {
+TEST_F(NoAlloc, EvaluateGradientAndTunerUpdate) {
   for (std::size_t m : {9u, 25u, 49u}) {
     for (Reducer r : {Reducer::km, Reducer::ekm, Reducer::eiasc}) {
       for (FuzzyType type : {FuzzyType::type2, FuzzyType::type1}) {
@@ -140,7 +149,7 @@ TEST(NoAlloc, EvaluateGradientAndTunerUpdate) {
   }
 }
 
-TEST(NoAlloc, GainTunerCycle) {
+TEST_F(NoAlloc, GainTunerCycle) {
   for (std::size_t m : {9u, 25u, 49u}) {
     TunerConfig cfg;
     cfg.shape.n_rules = m;
@@ -162,7 +171,7 @@ TEST(NoAlloc, GainTunerCycle) {
   }
 }
 
-TEST(NoAlloc, Reducers) {
+TEST_F(NoAlloc, Reducers) {
   const std::vector<double> y{-1, 0, 0.5, 2, 3}, wl{0.1, 0.2, 0.1, 0.3, 0.2}, wu{0.5, 0.4, 0.9, 0.6, 0.3};
   double sink = 0.0;
   const long n = allocations_in([&] {
