@@ -60,7 +60,7 @@ include(HilChildren)
 
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS
-  common/core common/road common/model common/ingest common/metrics common/control common/fuzzy
+  common/core common/daq common/road common/model common/ingest common/metrics common/control common/fuzzy
   common/config common/sim common/app idl common/transport common/rig common/monitor common/recording
   services tools tests bench)
 # Directories to leave out of this build tree (development only: e.g. while a
@@ -75,8 +75,8 @@ set(HIL_RIG_DIRS
   common/rig common/monitor common/recording
   services/plant services/ingest services/force_controller services/valve_controller services/tuner
   services/bridge services/daq
-  tools/launch tools/record tools/replay tools/bag tools/monitor tools/bench tools/web tools/js
-  tests/integration tests/launch tests/recording tests/monitor
+  tools/launch tools/record tools/replay tools/bag tools/monitor tools/bench tools/web tools/js tools/fuzz
+  tests/integration tests/launch tests/recording tests/monitor tests/fuzz
   bench/dds bench/monitor bench/recording)
 if(NOT HIL_WITH_RIG)
   list(APPEND HIL_EXCLUDE ${HIL_RIG_DIRS})
