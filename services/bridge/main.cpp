@@ -16,15 +16,21 @@
 //
 // Threads: the main thread receives datagrams and publishes them (and runs
 // the runtime's housekeeping); a second thread waits on hil/valve_command
-// and sends each command as one datagram (no queue in between).
+// and sends each command as one datagram (no queue in between). The bridge
+// is the rig's plant side, so every command passes the plant's checks first
+// (hil::rig::CommandIntake: finite, in range, within the frame window of the
+// newest frame relayed, from the topic's one writer); a rejected one is
+// counted in Health and never reaches the unit.
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <thread>
 
 #include "hil/daq/protocol.h"
 #include "hil/daq/udp.h"
+#include "hil/rig/command_intake.h"
 #include "hil/rig/rig.h"
 #include "hil/transport/convert.h"
 
@@ -44,7 +50,8 @@ class Bridge {
         frame_w_(rt.writer<Topic::sensor_frame>()),
         truth_w_(rt.writer<Topic::plant_truth>()),
         road_w_(rt.writer<Topic::road_sample>()),
-        cmd_r_(rt.reader<Topic::valve_command>()) {
+        cmd_r_(rt.reader<Topic::valve_command>()),
+        intake_(rt.scenario().plant.actuator.spool_stroke_m, static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
     rt_.on_report([this] { report(); });
   }
 
@@ -81,9 +88,15 @@ class Bridge {
     const double dt = rt_.rig().period_s();
     while (!stop_.load(std::memory_order_relaxed)) {
       if (!cmd_r_.wait_take(c, meta, std::chrono::milliseconds(100))) continue;
-      const hil::FrameStamp answers{c.stamp().frame_seq(), c.stamp().frame_stamp_ns()};
-      const std::size_t n =
-          hil::daq::encode_valve_command(answers, static_cast<double>(answers.frame_seq) * dt, c.i_sv_m(), d);
+      tr::from_idl(c, cmd_);
+      const hil::rig::InputFault fault = intake_.offer(cmd_, meta.writer_guid, newest_frame_.load(std::memory_order_acquire));
+      if (fault != hil::rig::InputFault::none) {
+        rejected_[static_cast<std::size_t>(fault) % hil::rig::kInputFaultCount].fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      const hil::FrameStamp answers = cmd_.stamp;
+      const std::size_t n = hil::daq::encode_valve_command(
+          answers, static_cast<double>(answers.frame_seq) * dt, {cmd_.i_sv_m, cmd_.bypass_cmd}, d);
       if (sock_.send(std::span<const std::uint8_t>(d.data(), n))) commands_.fetch_add(1, std::memory_order_relaxed);
     }
   }
@@ -114,8 +127,9 @@ class Bridge {
         return 1;
       }
       const auto n = sock_.receive(buf_, std::chrono::milliseconds(50));
+      take_rejections();
       if (n < 0) {
-        ++bad_;
+        if (n != -3) ++bad_;  // -3: another address's datagram, counted by the socket
       } else if (n > 0) {
         last_rx = hil::rig::monotonic_ns();
         const auto kind = handle(std::span<const std::uint8_t>(buf_.data(), static_cast<std::size_t>(n)));
@@ -139,6 +153,15 @@ class Bridge {
     return 0;
   }
 
+  /// The command thread's rejections into the runtime's counters (this thread owns them).
+  void take_rejections() noexcept {
+    for (std::size_t f = 1; f < hil::rig::kInputFaultCount; ++f) {
+      for (auto n = rejected_[f].exchange(0, std::memory_order_relaxed); n > 0; --n) {
+        rt_.stats().reject(static_cast<hil::rig::InputFault>(f));
+      }
+    }
+  }
+
   /// One datagram. @return its type (control if it was rejected)
   hil::daq::MessageType handle(std::span<const std::uint8_t> bytes) noexcept {
     hil::daq::Header h;
@@ -154,6 +177,7 @@ class Bridge {
         hil::daq::decode_sensor_frame(bytes, h, frame_);
         tr::to_idl(frame_, frame_idl_);
         frame_w_.write(frame_idl_);
+        newest_frame_.store(frame_.stamp.frame_seq, std::memory_order_release);
         ++frames_;
         ++st.cycles;
         st.last = frame_.stamp;
@@ -216,6 +240,10 @@ class Bridge {
   tr::Writer<hil_idl::PlantTruth>& truth_w_;
   tr::Writer<hil_idl::RoadSample>& road_w_;
   tr::Reader<hil_idl::ValveCommand>& cmd_r_;
+  hil::rig::CommandIntake intake_;  ///< the command thread's
+  hil::ValveCommand cmd_;           ///< the command thread's
+  std::atomic<std::uint64_t> newest_frame_{0};  ///< the newest sensor frame relayed (the clock the window uses)
+  std::array<std::atomic<std::uint64_t>, hil::rig::kInputFaultCount> rejected_{};  ///< per InputFault, not yet counted
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> commands_{0};
   Datagram buf_{};

@@ -37,6 +37,7 @@
 #include "hil/rig/realtime.h"
 #include "hil/rig/rig_config.h"
 #include "hil/sim/plant_step.h"
+#include "hil/rig/command_intake.h"
 #include "hil/rig/stats.h"
 
 namespace {
@@ -54,7 +55,12 @@ void sleep_until(std::int64_t t_ns) noexcept {
 class Standin {
  public:
   Standin(const hil::rig::RigConfig& rig, hil::daq::UdpSocket& sock, bool send_truth, bool lockstep)
-      : rig_(rig), sock_(sock), send_truth_(send_truth), lockstep_(lockstep), plant_(rig.scenario, rig.safe_state) {}
+      : rig_(rig),
+        sock_(sock),
+        send_truth_(send_truth),
+        lockstep_(lockstep),
+        plant_(rig.scenario, rig.safe_state),
+        intake_(rig.scenario.plant.actuator.spool_stroke_m, static_cast<std::uint64_t>(rig.timing.frame_window)) {}
 
   int run() {
     if (!wait_for_start()) {
@@ -67,8 +73,12 @@ class Standin {
     send_status(state_);
     const bool done = lockstep_ ? lockstep() : realtime();
     const auto& s = plant_.safe();
-    spdlog::info("{} {} steps: {} commands missed, {} late, {} bad datagrams, safe state entered {} times",
-                 done ? "finished" : "stopped after", steps_, s.missed_total(), late_, bad_, s.safe_entries());
+    spdlog::info(
+        "{} {} steps: {} commands missed, {} late, {} rejected, {} bad datagrams, {} from another address, safe "
+        "state entered {} times",
+        done ? "finished" : "stopped after", steps_, s.missed_total(), late_, rejected_, bad_,
+        sock_.foreign_datagrams(), s.safe_entries());
+    if (rejected_ > 0) hil::rig::warn_new_rejections(intake_.rejections(), "the last accepted valve command");
     if (!done) {
       send_status(hil::daq::DaqState::stopped);
       return 0;
@@ -95,11 +105,17 @@ class Standin {
     }
     switch (h.type) {
       case hil::daq::MessageType::valve_command: {
-        const double i_sv = hil::daq::decode_valve_command(bytes);
-        if (!have_cmd_ || h.frame_seq >= cmd_seq_) {
-          cmd_seq_ = h.frame_seq;
-          cmd_i_sv_m_ = i_sv;
-          have_cmd_ = true;
+        if (state_ != hil::daq::DaqState::running) return false;  // no frame sent yet: nothing to answer
+        // The same check as the plant's (command_intake.h): finite, in range,
+        // within the frame window; only the link's peer reaches here (udp.h).
+        const auto body = hil::daq::decode_valve_command(bytes);
+        hil::ValveCommand c;
+        c.stamp = {h.frame_seq, h.stamp_ns};
+        c.i_sv_m = body.i_sv_m;
+        c.bypass_cmd = body.bypass_cmd;
+        if (intake_.offer(c, kLinkPeer, expect) != hil::rig::InputFault::none) {
+          ++rejected_;
+          return false;
         }
         if (h.frame_seq == expect) return true;
         ++late_;
@@ -125,7 +141,7 @@ class Standin {
       if (left <= 0 || stop_ || hil::app::stop_requested()) break;
       const auto n = sock_.receive(buf_, std::chrono::nanoseconds(std::min<std::int64_t>(left, 50'000'000)));
       if (n < 0) {
-        ++bad_;
+        if (n != -3) ++bad_;  // -3: another address's datagram, counted by the socket
         continue;
       }
       if (n == 0) continue;
@@ -145,7 +161,7 @@ class Standin {
       const auto n = sock_.try_receive(buf_);
       if (n == 0) break;
       if (n < 0) {
-        ++bad_;
+        if (n != -3) ++bad_;  // -3: another address's datagram, counted by the socket
         continue;
       }
       if (handle(std::span<const std::uint8_t>(buf_.data(), static_cast<std::size_t>(n)), expect)) fresh = true;
@@ -183,7 +199,7 @@ class Standin {
 
   void finish_step(bool fresh) noexcept {
     const hil::sim::SafeMode before = plant_.mode();
-    plant_.advance(fresh, cmd_i_sv_m_);
+    plant_.advance(fresh, intake_.latest().i_sv_m, intake_.latest().bypass_cmd);
     ++steps_;
     const hil::sim::SafeMode after = plant_.mode();
     if (after != before) {
@@ -217,7 +233,7 @@ class Standin {
       if (stop_ || hil::app::stop_requested()) return false;
       sleep_until(start + static_cast<std::int64_t>(k) * period_ns);
       drain(k - 1);
-      const bool fresh = have_cmd_ && cmd_seq_ == k - 1;
+      const bool fresh = intake_.have() && intake_.latest().stamp.frame_seq == k - 1;
       finish_step(fresh);
       if (k < n) publish(k, hil::rig::realtime_ns());
     }
@@ -234,9 +250,10 @@ class Standin {
   hil::SensorFrame frame_;
   Datagram buf_{};
   Datagram out_{};
-  bool have_cmd_ = false;
-  std::uint64_t cmd_seq_ = 0;
-  double cmd_i_sv_m_ = 0.0;
+  /// Every command's writer is the link's one peer.
+  static constexpr hil::rig::WriterId kLinkPeer{1};
+  hil::rig::CommandIntake intake_;
+  std::uint64_t rejected_ = 0;
   bool start_ = false;
   bool stop_ = false;
   std::uint64_t steps_ = 0;

@@ -17,8 +17,8 @@ std::span<const std::uint8_t> view(const Datagram& d, std::size_t n) { return {d
 
 TEST(DaqProtocol, SizesAndCrcCheckValue) {
   EXPECT_EQ(kSensorFrameSize, 100U);
-  EXPECT_EQ(kValveCommandSize, 44U);
-  EXPECT_EQ(kPlantTruthSize, 164U);
+  EXPECT_EQ(kValveCommandSize, 52U);
+  EXPECT_EQ(kPlantTruthSize, 172U);
   EXPECT_EQ(kControlSize, 44U);
   EXPECT_EQ(kStatusSize, 76U);
   const char* text = "123456789";
@@ -34,9 +34,9 @@ TEST(DaqProtocol, SensorFrameRoundTripsBitForBitLittleEndian) {
   Datagram d{};
   const std::size_t n = encode_sensor_frame(f, d);
   ASSERT_EQ(n, kSensorFrameSize);
-  // Little-endian on the wire: magic bytes "HDAQ", version 1, type 1.
+  // Little-endian on the wire: magic bytes "HDAQ", version 2, type 1.
   EXPECT_EQ(std::memcmp(d.data(), "HDAQ", 4), 0);
-  EXPECT_EQ(d[4], 1);
+  EXPECT_EQ(d[4], 2);
   EXPECT_EQ(d[5], 0);
   EXPECT_EQ(d[6], 1);
   EXPECT_EQ(d[8], static_cast<std::uint8_t>(123456789012ULL & 0xFF));
@@ -60,6 +60,7 @@ TEST(DaqProtocol, TruthCommandControlStatusRoundTrip) {
   x.z_r_m = 0.01;
   x.tyre_load_n = -123.5;
   x.i_sv_applied_m = 2e-4;
+  x.bypass_opening = 0.375;
   RoadSample r;
   r.t_s = 0.007;
   r.z_r_m = 0.011;
@@ -75,15 +76,21 @@ TEST(DaqProtocol, TruthCommandControlStatusRoundTrip) {
   EXPECT_EQ(y.z_r_m, x.z_r_m);
   EXPECT_EQ(y.tyre_load_n, x.tyre_load_n);
   EXPECT_EQ(y.i_sv_applied_m, x.i_sv_applied_m);
+  EXPECT_EQ(y.bypass_opening, 0.375);
+  EXPECT_EQ(s.t_s, r.t_s);
   EXPECT_EQ(s.stamp.frame_seq, 7U);
   EXPECT_EQ(s.z_r_m, r.z_r_m);
   EXPECT_EQ(s.dz_r_mps, r.dz_r_mps);
 
-  n = encode_valve_command({9, 9000000}, 0.009, -1.25e-4, d);
+  n = encode_valve_command({9, 9000000}, 0.009, {-1.25e-4, 0.625}, d);
   ASSERT_EQ(decode_header(view(d, n), h), DecodeError::none);
   EXPECT_EQ(h.type, MessageType::valve_command);
   EXPECT_EQ(h.frame_seq, 9U);
-  EXPECT_EQ(decode_valve_command(view(d, n)), -1.25e-4);
+  EXPECT_EQ(decode_valve_command(view(d, n)).i_sv_m, -1.25e-4);
+  EXPECT_EQ(decode_valve_command(view(d, n)).bypass_cmd, 0.625);
+  // The bypass command's bytes on the wire: the second f64 of the body, little-endian.
+  EXPECT_EQ(d[kHeaderSize + 8 + 7], 0x3F);  // 0.625 = 0x3FE4000000000000
+  EXPECT_EQ(d[kHeaderSize + 8 + 6], 0xE4);
 
   n = encode_control(ControlOp::stop, d);
   ASSERT_EQ(decode_header(view(d, n), h), DecodeError::none);
@@ -103,7 +110,7 @@ TEST(DaqProtocol, TruthCommandControlStatusRoundTrip) {
 
 TEST(DaqProtocol, RejectsBadDatagrams) {
   Datagram d{};
-  const std::size_t n = encode_valve_command({1, 2}, 0.0, 1.0, d);
+  const std::size_t n = encode_valve_command({1, 2}, 0.0, {1.0, 0.0}, d);
   Header h;
   EXPECT_EQ(decode_header(view(d, 10), h), DecodeError::too_short);
   EXPECT_EQ(decode_header(view(d, n - 1), h), DecodeError::bad_size);
@@ -111,7 +118,7 @@ TEST(DaqProtocol, RejectsBadDatagrams) {
   e[0] ^= 1;
   EXPECT_EQ(decode_header(view(e, n), h), DecodeError::bad_magic);
   e = d;
-  e[4] = 2;
+  e[4] = 1;  // version 1 (no bypass field): rejected, never misread
   EXPECT_EQ(decode_header(view(e, n), h), DecodeError::bad_version);
   e = d;
   e[6] = 99;
@@ -147,6 +154,17 @@ TEST(DaqProtocol, DatagramsCrossLoopback) {
   ASSERT_EQ(decode_header(view(in, n), h), DecodeError::none);
   EXPECT_EQ(decode_control(view(in, n)), ControlOp::start);
   EXPECT_EQ(b.receive(in, std::chrono::milliseconds(10)), 0);  // nothing more: a timeout
+
+  // A third socket on the host is not b's peer: its datagram is dropped
+  // before decoding (a forged command on the link), and counted.
+  UdpSocket c(UdpAddress::parse("127.0.0.1:6692", "c"), UdpAddress::parse("127.0.0.1:6691", "b"));
+  ASSERT_TRUE(c.send(view(d, n)));
+  std::ptrdiff_t r = 0;
+  for (int i = 0; i < 200 && r == 0; ++i) r = b.receive(in, std::chrono::milliseconds(10));
+  EXPECT_EQ(r, -3);
+  EXPECT_EQ(b.foreign_datagrams(), 1U);
+  ASSERT_TRUE(a.send(view(d, n)));  // the peer still gets through
+  EXPECT_EQ(b.receive(in, std::chrono::seconds(2)), static_cast<std::ptrdiff_t>(n));
 }
 
 }  // namespace

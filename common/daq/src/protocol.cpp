@@ -121,18 +121,20 @@ std::size_t encode_sensor_frame(const SensorFrame& f, Datagram& out) noexcept {
   return finish(out, kSensorFrameSize);
 }
 
-std::size_t encode_valve_command(const FrameStamp& answers, double t_s, double i_sv_m, Datagram& out) noexcept {
+std::size_t encode_valve_command(const FrameStamp& answers, double t_s, const ValveCommandBody& body,
+                                 Datagram& out) noexcept {
   put_header({MessageType::valve_command, answers.frame_seq, answers.frame_stamp_ns, t_s}, out);
-  put_f64(out.data() + kHeaderSize, i_sv_m);
+  put_f64(out.data() + kHeaderSize, body.i_sv_m);
+  put_f64(out.data() + kHeaderSize + 8, body.bypass_cmd);
   return finish(out, kValveCommandSize);
 }
 
 std::size_t encode_plant_truth(const PlantTruth& x, const RoadSample& r, Datagram& out) noexcept {
   put_header({MessageType::plant_truth, x.stamp.frame_seq, x.stamp.frame_stamp_ns, x.t_s}, out);
-  const double v[16] = {x.z_r_m,       x.dz_r_mps, x.z_s_m,  x.dz_s_mps, x.ddz_s_mps2,      x.z_u_m,
-                        x.dz_u_mps,    x.ddz_u_mps2, x.f_a_n, x.x_sp_m,  x.x_v_m, x.i_sv_applied_m,
-                        x.tyre_load_n, r.t_s,      r.z_r_m,  r.dz_r_mps};
-  for (std::size_t i = 0; i < 16; ++i) put_f64(out.data() + kHeaderSize + 8 * i, v[i]);
+  const double v[17] = {x.z_r_m,       x.dz_r_mps,        x.z_s_m,  x.dz_s_mps, x.ddz_s_mps2,      x.z_u_m,
+                        x.dz_u_mps,    x.ddz_u_mps2,      x.f_a_n,  x.x_sp_m,   x.x_v_m,           x.i_sv_applied_m,
+                        x.tyre_load_n, x.bypass_opening,  r.t_s,    r.z_r_m,    r.dz_r_mps};
+  for (std::size_t i = 0; i < 17; ++i) put_f64(out.data() + kHeaderSize + 8 * i, v[i]);
   return finish(out, kPlantTruthSize);
 }
 
@@ -177,17 +179,19 @@ void decode_sensor_frame(std::span<const std::uint8_t> b, const Header& h, Senso
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) out.raw[i] = get_f64(b.data() + kHeaderSize + 8 * i);
 }
 
-double decode_valve_command(std::span<const std::uint8_t> b) noexcept { return get_f64(b.data() + kHeaderSize); }
+ValveCommandBody decode_valve_command(std::span<const std::uint8_t> b) noexcept {
+  return {get_f64(b.data() + kHeaderSize), get_f64(b.data() + kHeaderSize + 8)};
+}
 
 void decode_plant_truth(std::span<const std::uint8_t> b, const Header& h, PlantTruth& x, RoadSample& r) noexcept {
   const std::uint8_t* p = b.data() + kHeaderSize;
   x.stamp = {h.frame_seq, h.stamp_ns};
   x.t_s = h.t_s;
   r.stamp = x.stamp;
-  double* const fields[16] = {&x.z_r_m,     &x.dz_r_mps,    &x.z_s_m,  &x.dz_s_mps, &x.ddz_s_mps2,      &x.z_u_m,
-                              &x.dz_u_mps,  &x.ddz_u_mps2,  &x.f_a_n,  &x.x_sp_m,   &x.x_v_m,           &x.i_sv_applied_m,
-                              &x.tyre_load_n, &r.t_s,       &r.z_r_m,  &r.dz_r_mps};
-  for (std::size_t i = 0; i < 16; ++i) *fields[i] = get_f64(p + 8 * i);
+  double* const fields[17] = {&x.z_r_m,       &x.dz_r_mps,       &x.z_s_m, &x.dz_s_mps, &x.ddz_s_mps2, &x.z_u_m,
+                              &x.dz_u_mps,    &x.ddz_u_mps2,     &x.f_a_n, &x.x_sp_m,   &x.x_v_m,      &x.i_sv_applied_m,
+                              &x.tyre_load_n, &x.bypass_opening, &r.t_s,   &r.z_r_m,    &r.dz_r_mps};
+  for (std::size_t i = 0; i < 17; ++i) *fields[i] = get_f64(p + 8 * i);
 }
 
 ControlOp decode_control(std::span<const std::uint8_t> b) noexcept {

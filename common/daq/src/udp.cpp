@@ -65,8 +65,18 @@ bool UdpSocket::send(std::span<const std::uint8_t> bytes) noexcept {
 }
 
 std::ptrdiff_t UdpSocket::try_receive(std::span<std::uint8_t> buffer) noexcept {
-  const auto n = ::recv(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC);
+  sockaddr_in from{};
+  socklen_t from_len = sizeof from;
+  const auto n = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC,
+                            reinterpret_cast<sockaddr*>(&from), &from_len);
   if (n < 0) return (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) ? 0 : -1;
+  // Only the peer speaks on the link: anything else (another process on the
+  // host, a forged datagram) is dropped before it is decoded.
+  if (from_len != sizeof from || from.sin_family != AF_INET || from.sin_port != peer_.addr.sin_port ||
+      from.sin_addr.s_addr != peer_.addr.sin_addr.s_addr) {
+    ++foreign_datagrams_;
+    return -3;
+  }
   // MSG_TRUNC: n is the datagram's real size; one longer than the buffer
   // (no message of the protocol is) is discarded.
   if (static_cast<std::size_t>(n) > buffer.size()) return -2;

@@ -7,7 +7,7 @@
 ///
 ///     offset size  field
 ///          0    4  magic      0x51414448 ("HDAQ" on the wire)
-///          4    2  version    1
+///          4    2  version    2 (1 had no bypass: its datagrams are rejected as bad_version)
 ///          6    2  type       MessageType
 ///          8    8  frame_seq  u64: the sensor frame the message belongs to / answers
 ///         16    8  stamp_ns   i64: that frame's stamp
@@ -29,13 +29,13 @@
 namespace hil::daq {
 
 inline constexpr std::uint32_t kMagic = 0x51414448U;  // bytes 48 44 41 51 = "HDAQ"
-inline constexpr std::uint16_t kVersion = 1;
+inline constexpr std::uint16_t kVersion = 2;
 inline constexpr std::size_t kHeaderSize = 32;
 inline constexpr std::size_t kCrcSize = 4;
 
 enum class MessageType : std::uint16_t {
   sensor_frame = 1,   ///< DAQ -> host: the 8 raw channels of frame k
-  valve_command = 2,  ///< host -> DAQ: i_sv answering frame k
+  valve_command = 2,  ///< host -> DAQ: i_sv and the bypass command answering frame k
   plant_truth = 3,    ///< DAQ -> host, simulated plants only: ground truth and road at frame k
   control = 4,        ///< host -> DAQ: start / stop
   status = 5,         ///< DAQ -> host: state and counters (periodic and on change)
@@ -44,8 +44,8 @@ const char* to_string(MessageType t) noexcept;
 
 /// Datagram size of each type (header + body + CRC).
 inline constexpr std::size_t kSensorFrameSize = kHeaderSize + 8 * 8 + kCrcSize;   // 100
-inline constexpr std::size_t kValveCommandSize = kHeaderSize + 8 + kCrcSize;      // 44
-inline constexpr std::size_t kPlantTruthSize = kHeaderSize + 16 * 8 + kCrcSize;   // 164
+inline constexpr std::size_t kValveCommandSize = kHeaderSize + 2 * 8 + kCrcSize;  // 52
+inline constexpr std::size_t kPlantTruthSize = kHeaderSize + 17 * 8 + kCrcSize;   // 172
 inline constexpr std::size_t kControlSize = kHeaderSize + 8 + kCrcSize;           // 44
 inline constexpr std::size_t kStatusSize = kHeaderSize + 40 + kCrcSize;           // 76
 inline constexpr std::size_t kMaxDatagramSize = kPlantTruthSize;
@@ -83,12 +83,19 @@ struct StatusBody {
 
 using Datagram = std::array<std::uint8_t, kMaxDatagramSize>;
 
+/// VALVE_COMMAND's body.
+struct ValveCommandBody {
+  double i_sv_m = 0.0;      ///< spool command [m]
+  double bypass_cmd = 0.0;  ///< bypass opening commanded, 0 closed .. 1 open (control/bypass_blend.h)
+};
+
 /// CRC-32 (reflected polynomial 0xEDB88320, init and final xor 0xFFFFFFFF).
 std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept;
 
 // ---- encoding: each returns the datagram size written into `out` ----------
 std::size_t encode_sensor_frame(const SensorFrame& f, Datagram& out) noexcept;
-std::size_t encode_valve_command(const FrameStamp& answers, double t_s, double i_sv_m, Datagram& out) noexcept;
+std::size_t encode_valve_command(const FrameStamp& answers, double t_s, const ValveCommandBody& body,
+                                 Datagram& out) noexcept;
 std::size_t encode_plant_truth(const PlantTruth& truth, const RoadSample& road, Datagram& out) noexcept;
 std::size_t encode_control(ControlOp op, Datagram& out) noexcept;
 std::size_t encode_status(const StatusBody& s, Datagram& out) noexcept;
@@ -102,7 +109,7 @@ DecodeError decode_header(std::span<const std::uint8_t> bytes, Header& out) noex
 
 // Bodies of a datagram decode_header() accepted (with the matching type).
 void decode_sensor_frame(std::span<const std::uint8_t> bytes, const Header& h, SensorFrame& out) noexcept;
-double decode_valve_command(std::span<const std::uint8_t> bytes) noexcept;
+ValveCommandBody decode_valve_command(std::span<const std::uint8_t> bytes) noexcept;
 void decode_plant_truth(std::span<const std::uint8_t> bytes, const Header& h, PlantTruth& truth,
                         RoadSample& road) noexcept;
 ControlOp decode_control(std::span<const std::uint8_t> bytes) noexcept;

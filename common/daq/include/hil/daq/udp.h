@@ -36,7 +36,8 @@ class UdpSocket {
   bool send(std::span<const std::uint8_t> bytes) noexcept;
   /// Waits up to `timeout` (0: poll) for one datagram.
   /// @return its size, 0 on timeout or interruption (EINTR), -1 on a socket
-  ///         error, -2 for a datagram longer than `buffer` (discarded)
+  ///         error, -2 for a datagram longer than `buffer` (discarded), -3
+  ///         for a datagram from an address other than the peer's (dropped)
   std::ptrdiff_t receive(std::span<std::uint8_t> buffer, std::chrono::nanoseconds timeout) noexcept;
   /// Receives one datagram if one is queued. @return as receive()
   std::ptrdiff_t try_receive(std::span<std::uint8_t> buffer) noexcept;
@@ -45,12 +46,15 @@ class UdpSocket {
   const UdpAddress& local() const noexcept { return local_; }
   const UdpAddress& peer() const noexcept { return peer_; }
   std::uint64_t send_failures() const noexcept { return send_failures_; }
+  /// Datagrams dropped because they came from another address than the peer's.
+  std::uint64_t foreign_datagrams() const noexcept { return foreign_datagrams_; }
 
  private:
   int fd_ = -1;
   UdpAddress local_;
   UdpAddress peer_;
   std::uint64_t send_failures_ = 0;
+  std::uint64_t foreign_datagrams_ = 0;
 };
 
 }  // namespace hil::daq
