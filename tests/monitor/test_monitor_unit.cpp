@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "hil/monitor/histogram.h"
 #include "hil/monitor/monitor.h"
@@ -16,7 +17,10 @@
 #include "hil/monitor/run.h"
 #include "hil/monitor/schema_check.h"
 #include "hil/monitor/thresholds.h"
+#include "hil/rig/inputs.h"
+#include "hil/rig/topics.h"
 #include "hil/transport/shm.h"
+#include "hil/transport/transport.h"
 
 namespace hil::monitor {
 namespace {
@@ -191,6 +195,61 @@ TEST_F(MonitorEmptyDomain, SnapshotAndSummaryMatchTheSchema) {
                           std::string(kSchemaFile) + " " + (dir_ / "snapshot.json").string() + " " +
                           (dir_ / "summary.json").string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// Health's reasons reach the snapshot (issue 20): a process that rejected
+// inputs shows how many per reason since the monitor joined and the last
+// reason (in reason-code order), in the JSON (valid against the schema) and
+// in the terminal view.
+TEST_F(MonitorEmptyDomain, RejectionsPerReasonAreShown) {
+  const Json schema = read_json_file(kSchemaFile);
+  MonitorOptions o;
+  o.participant.domain_id = 171;
+  o.participant.interfaces = {"127.0.0.1"};
+  o.participant.initial_peers = {"127.0.0.1"};
+  Monitor m(o);
+  transport::ParticipantConfig pc = o.participant;
+  pc.name = "plant";
+  transport::Participant p(pc);
+  transport::Writer<hil_idl::Health> w(p, std::string(rig::topic_name(rig::Topic::health)),
+                                       rig::default_qos(rig::Topic::health, {}));
+  hil_idl::Health h;
+  h.process("plant");
+  h.rejected_by_reason(std::vector<std::uint64_t>(rig::kInputFaultCount, 0));
+  h.rejected_inputs(2);  // before the monitor: the baseline
+  h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::non_finite)] = 2;
+  auto plant_of = [](const Json& snap) -> Json {
+    for (const auto& q : snap["processes"]) {
+      if (q["name"] == "plant") return q;
+    }
+    return nullptr;
+  };
+  Json plant;
+  for (int i = 0; i < 100 && (plant.is_null() || plant["rejected_by_reason"].is_null()); ++i) {
+    w.write(h);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    plant = plant_of(m.tick());
+  }
+  ASSERT_FALSE(plant.is_null()) << "the monitor never saw the Health sample";
+  EXPECT_TRUE(plant["rejected_by_reason"].empty()) << plant.dump();  // the baseline, nothing since
+  h.rejected_inputs(6);
+  h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::future_frame)] = 3;
+  h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::non_finite)] = 3;
+  h.last_rejection(static_cast<std::uint32_t>(rig::InputFault::future_frame));
+  Json snap;
+  for (int i = 0; i < 100 && (plant["rejected_inputs"].is_null() || plant["rejected_inputs"] != 4); ++i) {
+    w.write(h);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    snap = m.tick();
+    plant = plant_of(snap);
+  }
+  EXPECT_EQ(plant["rejected_inputs"], 4) << plant.dump();
+  EXPECT_EQ(plant["rejected_by_reason"], Json::parse(R"({"non_finite": 1, "future_frame": 3})")) << plant.dump();
+  EXPECT_EQ(plant["last_rejection"], "future_frame");
+  const auto errs = validate_schema(schema, snap);
+  EXPECT_TRUE(errs.empty()) << errs.front();
+  const std::string text = render_text(snap);
+  EXPECT_NE(text.find("rejected: non_finite 1 future_frame 3 (last: future_frame)"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "hil/monitor/monitor.h"
 
+#include "hil/rig/inputs.h"
+
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -178,6 +180,7 @@ struct ProcessInfo {
   std::map<std::string, std::uint64_t> base_requested;
   std::uint64_t base_lost = 0;
   std::uint64_t base_rejected = 0;
+  rig::FaultCounts base_rejected_by{};  ///< per reason, when the monitor first heard of the process
   std::uint64_t base_liveliness = 0;
   std::int64_t health_rx_ns = 0;
   std::int64_t health_src_ns = 0;   // the writer's stamp of the newest Health
@@ -431,6 +434,8 @@ void Monitor::Impl::add_reader() {
         for (const auto& tc : s.deadline_missed_requested()) p.base_requested[tc.topic().to_string()] = tc.count();
         p.base_lost = s.samples_lost();
         p.base_rejected = s.rejected_inputs();
+        const auto& by = s.rejected_by_reason();
+        for (std::size_t i = 0; i < by.size() && i < rig::kInputFaultCount; ++i) p.base_rejected_by[i] = by[i];
         p.base_liveliness = s.liveliness_changes();
       } else if (m.reception_timestamp_ns > p.health_rx_ns) {
         const double dt = static_cast<double>(m.reception_timestamp_ns - p.health_rx_ns) * 1e-9;
@@ -999,6 +1004,18 @@ Json Monitor::Impl::build(double window_s) {
       const std::uint64_t rej = h.rejected_inputs() >= p->base_rejected ? h.rejected_inputs() - p->base_rejected : 0;
       pj["samples_lost"] = lost;
       pj["rejected_inputs"] = rej;
+      // Why, per reason (the same baseline as rejected_inputs), and the last one's reason.
+      Json by = Json::object();
+      const auto& reasons = h.rejected_by_reason();
+      for (std::size_t i = 1; i < reasons.size() && i < rig::kInputFaultCount; ++i) {
+        const std::uint64_t base = p->base_rejected_by[i];
+        const std::uint64_t count = reasons[i] >= base ? reasons[i] - base : reasons[i];
+        if (count > 0) by[rig::key_of(static_cast<rig::InputFault>(i))] = count;
+      }
+      pj["rejected_by_reason"] = by;
+      pj["last_rejection"] = h.last_rejection() == 0 || h.last_rejection() >= rig::kInputFaultCount
+                                 ? Json(nullptr)
+                                 : Json(rig::key_of(static_cast<rig::InputFault>(h.last_rejection())));
       pj["liveliness_changes"] = h.liveliness_changes();
       lost_sum += lost;
       rejected_sum += rej;
@@ -1028,6 +1045,8 @@ Json Monitor::Impl::build(double window_s) {
       pj["rss_bytes"] = nullptr;
       pj["samples_lost"] = nullptr;
       pj["rejected_inputs"] = nullptr;
+      pj["rejected_by_reason"] = nullptr;
+      pj["last_rejection"] = nullptr;
       pj["liveliness_changes"] = nullptr;
       pj["deadline_missed"] = nullptr;
     }

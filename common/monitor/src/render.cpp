@@ -144,6 +144,13 @@ std::string render_text(const Json& s) {
       << pad(fmt_num(p["cycles"]), 9) << pad(fmt_num(p["cycle_rate_hz"]), 7) << pad(comp, 24)
       << pad(fmt_num(p["cpu_percent"], 1), 6) << pad(rss, 8) << pad(fmt_num(p["samples_lost"]), 6)
       << pad(fmt_num(p["rejected_inputs"]), 5) << live << "\n";
+    // Why inputs were rejected, when some were.
+    if (p.contains("rejected_by_reason") && p["rejected_by_reason"].is_object() && !p["rejected_by_reason"].empty()) {
+      o << "      rejected:";
+      for (const auto& [reason, n] : p["rejected_by_reason"].items()) o << " " << reason << " " << n.get<std::uint64_t>();
+      if (p["last_rejection"].is_string()) o << " (last: " << p["last_rejection"].get<std::string>() << ")";
+      o << "\n";
+    }
   }
   if (s.contains("thresholds")) {
     o << "\nTHRESHOLDS\n";

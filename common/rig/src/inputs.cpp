@@ -20,6 +20,18 @@ const char* to_string(InputFault f) noexcept {
   return "?";
 }
 
+const char* key_of(InputFault f) noexcept {
+  switch (f) {
+    case InputFault::none: return "none";
+    case InputFault::invalid: return "invalid";
+    case InputFault::non_finite: return "non_finite";
+    case InputFault::out_of_range: return "out_of_range";
+    case InputFault::future_frame: return "future_frame";
+    case InputFault::foreign_writer: return "foreign_writer";
+  }
+  return "unknown";
+}
+
 std::string describe_totals(const FaultCounts& by_fault) {
   std::string out;
   for (std::size_t i = 1; i < by_fault.size(); ++i) {

@@ -17,6 +17,11 @@ function fmtUs(v) {
   return (v / 1e6).toFixed(2) + " s";
 }
 function fmtNum(v, d = 0) { return v === null || v === undefined ? "–" : Number(v).toFixed(d); }
+// " (future_frame 3, non_finite 1)" when inputs were rejected, else "".
+function rejectedWhy(by) {
+  if (!by || Object.keys(by).length === 0) return "";
+  return " (" + Object.entries(by).map(([k, n]) => k + " " + n).join(", ") + ")";
+}
 function esc(s) { return String(s ?? "–").replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c])); }
 
 function table(el, head, rows) {
@@ -90,7 +95,9 @@ function renderProcesses(s) {
       { t: fmtNum(p.cpu_percent, 1) }, { t: p.rss_bytes === null ? "–" : (p.rss_bytes / 1048576).toFixed(1) },
       { t: p.deadline_missed ? p.deadline_missed.offered + " / " + p.deadline_missed.requested : "–",
         c: p.deadline_missed && (p.deadline_missed.offered + p.deadline_missed.requested) > 0 ? "bad" : "" },
-      { t: fmtNum(p.samples_lost) }, { t: fmtNum(p.rejected_inputs) }, { t: p.detail ?? "", c: "l" },
+      { t: fmtNum(p.samples_lost) },
+      { t: fmtNum(p.rejected_inputs) + rejectedWhy(p.rejected_by_reason), c: p.rejected_inputs > 0 ? "bad" : "" },
+      { t: p.detail ?? "", c: "l" },
     ];
   });
   table($("processes-table"), [

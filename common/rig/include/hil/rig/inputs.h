@@ -35,6 +35,8 @@ enum class InputFault : std::uint8_t {
 inline constexpr std::size_t kInputFaultCount = 6;
 using FaultCounts = std::array<std::uint64_t, kInputFaultCount>;
 const char* to_string(InputFault f) noexcept;
+/// A stable identifier of the reason ("future_frame"), for JSON keys.
+const char* key_of(InputFault f) noexcept;
 
 /// "3 marked invalid by ingest, 1 non-finite value" (allocates: for reports).
 std::string describe_totals(const FaultCounts& by_fault);
