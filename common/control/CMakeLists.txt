@@ -1,5 +1,6 @@
-# Force loop, valve loop (dynamic SMC and the ordinary-SMC comparator), gains.
-# Plain C++: no DDS, no I/O, no logging.
+# Force loop, valve loop (dynamic SMC and the ordinary-SMC comparator), gains,
+# the open-loop valve table. Plain C++: no DDS, no logging; the one I/O is
+# reading an open-loop table file when it is constructed.
 add_library(hil_control
   src/body_reference.cpp
   src/bypass_blend.cpp
@@ -7,7 +8,8 @@ add_library(hil_control
   src/controller_model.cpp
   src/gains.cpp
   src/force_loop.cpp
-  src/valve_loop.cpp)
+  src/valve_loop.cpp
+  src/open_loop_table.cpp)
 hil_target_defaults(hil_control)
 target_include_directories(hil_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_control PUBLIC hil_core hil_model)

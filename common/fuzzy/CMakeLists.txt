@@ -1,5 +1,6 @@
 # hil_fuzzy: IT2 / type-1 fuzzy neural network, type reducers, gain mapping,
-# training utilities and the GainTuner (paper section 4, eq. 11-14).
+# training utilities, the GainTuner (paper section 4, eq. 11-14) and the tuner
+# as a rig stage (TunerStage: its inputs, its online cost).
 add_library(hil_fuzzy
   src/problem.cpp
   src/type_reduction.cpp
@@ -7,7 +8,8 @@ add_library(hil_fuzzy
   src/gains.cpp
   src/training.cpp
   src/weights_io.cpp
-  src/tuner.cpp)
+  src/tuner.cpp
+  src/tuner_stage.cpp)
 target_include_directories(hil_fuzzy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_fuzzy
   PUBLIC hil_core Eigen3::Eigen

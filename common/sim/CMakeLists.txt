@@ -4,8 +4,7 @@
 add_library(hil_sim
   src/run_row.cpp
   src/run_csv.cpp
-  src/open_loop_table.cpp
-  src/tuner_stage.cpp
+  src/tuner_loading.cpp
   src/safe_state.cpp
   src/plant_step.cpp
   src/control_stack.cpp

@@ -1,5 +1,5 @@
 // hil-tuner: the gain tuner of the rig.
-//   type1 / type2  hil::sim::TunerStage (the object hil sim runs): per frame k,
+//   type1 / type2  hil::fuzzy::TunerStage (the object hil sim runs): per frame k,
 //                  once hil/plant_state k, hil/force_demand k and
 //                  hil/valve_command k are in, it publishes hil/gains stamped
 //                  k; the controllers use it from step k+1 on.
@@ -15,7 +15,7 @@
 #include <memory>
 
 #include "hil/rig/rig.h"
-#include "hil/sim/tuner_stage.h"
+#include "hil/sim/tuner_loading.h"
 #include "hil/transport/convert.h"
 
 namespace {
@@ -34,7 +34,7 @@ class TunerService {
         command_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
     const auto& c = rt.scenario().controller;
     if (c.uses_tuner()) {
-      tuner_ = std::make_unique<hil::sim::TunerStage>(c.tuner, c.mode);
+      tuner_ = std::make_unique<hil::fuzzy::TunerStage>(hil::sim::make_tuner_stage(c.tuner, c.mode));
       tuner_->reset();
       state_r_ = &rt.reader<Topic::plant_state>();
       demand_r_ = &rt.reader<Topic::force_demand>();
@@ -126,7 +126,7 @@ class TunerService {
 
   ServiceRuntime& rt_;
   tr::Writer<hil_idl::Gains>& gains_w_;
-  std::unique_ptr<hil::sim::TunerStage> tuner_;
+  std::unique_ptr<hil::fuzzy::TunerStage> tuner_;
   tr::Reader<hil_idl::PlantState>* state_r_ = nullptr;
   tr::Reader<hil_idl::ForceDemand>* demand_r_ = nullptr;
   tr::Reader<hil_idl::ValveCommand>* command_r_ = nullptr;

@@ -14,7 +14,7 @@
 
 #include "hil/control/valve_loop.h"
 #include "hil/rig/rig.h"
-#include "hil/sim/open_loop_table.h"
+#include "hil/control/open_loop_table.h"
 #include "hil/transport/convert.h"
 
 namespace {
@@ -99,7 +99,7 @@ class ValveService {
   hil::rig::ControllerShell shell_;
   hil::config::ControllerMode mode_;
   std::unique_ptr<hil::control::ValveLaw> valve_;
-  std::optional<hil::sim::OpenLoopTable> open_loop_;
+  std::optional<hil::control::OpenLoopTable> open_loop_;
   tr::Reader<hil_idl::PlantState>& state_r_;
   tr::Reader<hil_idl::ForceDemand>& demand_r_;
   tr::Writer<hil_idl::ValveCommand>& command_w_;

@@ -10,7 +10,7 @@
 
 #include "hil/control/force_loop.h"
 #include "hil/control/gains.h"
-#include "hil/sim/tuner_stage.h"
+#include "hil/sim/tuner_loading.h"
 #include "train.h"
 
 using namespace hil;
@@ -93,8 +93,8 @@ TEST(OnlineStep, LowersDocumentedCost) {
   on.max_step = 0.05;
   config::TunerConfig off = on;
   off.online = false;
-  sim::TunerStage learner(on, config::ControllerMode::type2);
-  sim::TunerStage frozen(off, config::ControllerMode::type2);
+  fuzzy::TunerStage learner = sim::make_tuner_stage(on, config::ControllerMode::type2);
+  fuzzy::TunerStage frozen = sim::make_tuner_stage(off, config::ControllerMode::type2);
 
   PlantState st;
   st.z_s_m = 0.01;
@@ -129,7 +129,7 @@ TEST(OnlineStep, LowersDocumentedCost) {
   // The analytic gradient agrees in sign with finite differences of the force law.
   const Gains g = frozen.tuner().last_gains();
   double grad[fuzzy::kLambdaCount];
-  sim::online_cost_gradient(st, g, T, grad);
+  fuzzy::online_cost_gradient(st, g, T, grad);
   for (std::size_t i = 0; i < 3; ++i) {
     Gains gp = g;
     const double h = 1e-6 * fuzzy::gain_value(g, i);

@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
         << "Online stage (`controller.tuner.online: true`, rows \"+ online\": learning_rate " << o.online_lr
         << ", max_step " << o.online_max_step
         << "): one bounded step per tuner update on J_k = ½ z̈_s[k+1]², gradient from the force law "
-           "(hil/sim/tuner_stage.h).\n\n"
+           "(hil/fuzzy/tuner_stage.h).\n\n"
         << "ISO roads of the training use seeds 11-14; the evaluation uses seed 1. Held-out cases: m_s ±25 %, "
            "k_s ±20 % (training saw ±10 %), ISO class D at 72 km/h and class C at 54 km/h.\n\n"
         << "## Training conditions and target gains\n\n"

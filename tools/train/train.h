@@ -15,7 +15,7 @@
 /// Everything is single-threaded per run and seeded: the same options give
 /// bit-identical weights files.
 ///
-/// Online: see hil/sim/tuner_stage.h (controller.tuner.online).
+/// Online: see hil/fuzzy/tuner_stage.h (controller.tuner.online).
 
 #include <Eigen/Core>
 

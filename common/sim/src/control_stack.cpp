@@ -10,7 +10,7 @@ ControlStack::ControlStack(const config::Scenario& sc)
     valve_ = control::make_valve_law(sc.controller.control.valve);
     guard_.emplace(initial_gains_);
   }
-  if (sc.controller.uses_tuner()) tuner_ = std::make_unique<TunerStage>(sc.controller.tuner, mode_);
+  if (sc.controller.uses_tuner()) tuner_ = std::make_unique<fuzzy::TunerStage>(make_tuner_stage(sc.controller.tuner, mode_));
   if (mode_ == ControllerMode::open_loop) open_loop_.emplace(sc.controller.open_loop.file);
 }
 

@@ -21,8 +21,8 @@
 #include "hil/control/force_loop.h"
 #include "hil/control/gains.h"
 #include "hil/control/valve_loop.h"
-#include "hil/sim/open_loop_table.h"
-#include "hil/sim/tuner_stage.h"
+#include "hil/control/open_loop_table.h"
+#include "hil/sim/tuner_loading.h"
 
 namespace hil::sim {
 
@@ -42,7 +42,7 @@ class ControlStack {
 
   config::ControllerMode mode() const { return mode_; }
   const control::GainGuard* guard() const { return guard_ ? &*guard_ : nullptr; }
-  const TunerStage* tuner() const { return tuner_.get(); }
+  const fuzzy::TunerStage* tuner() const { return tuner_.get(); }
 
  private:
   config::ControllerMode mode_;
@@ -50,8 +50,8 @@ class ControlStack {
   std::optional<control::ForceLoop> force_;
   std::unique_ptr<control::ValveLaw> valve_;
   std::optional<control::GainGuard> guard_;
-  std::unique_ptr<TunerStage> tuner_;
-  std::optional<OpenLoopTable> open_loop_;
+  std::unique_ptr<fuzzy::TunerStage> tuner_;
+  std::optional<control::OpenLoopTable> open_loop_;
 };
 
 }  // namespace hil::sim

@@ -2,7 +2,8 @@
 /// @file tuner_stage.h
 /// The fuzzy gain tuner as a rig stage: picks its inputs from the loop's
 /// signals, runs the recurrent IT2 (or type-1) network, and proposes the
-/// gains for the next step. Shared by `hil sim` and the tuner service.
+/// gains for the next step. Shared by `hil sim` and the tuner service
+/// (loading the weights a scenario names: hil/sim/tuner_loading.h).
 ///
 /// Inputs (documented in docs/model.md, "Tuner"), normalised by the weights
 /// file's scales:
@@ -41,11 +42,10 @@
 
 #include <memory>
 
-#include "hil/config/controller_config.h"
 #include "hil/core/signals.h"
 #include "hil/fuzzy/tuner.h"
 
-namespace hil::sim {
+namespace hil::fuzzy {
 
 inline constexpr int kTunerInputCount = 3;
 
@@ -56,23 +56,23 @@ void tuner_inputs(const PlantState& state, const ForceDemand& demand, double out
 /// acting over the next period `period_s` from `state` (see the file comment).
 /// Real-time safe; all five entries are finite for admissible gains.
 void online_cost_gradient(const PlantState& state, const Gains& g, double period_s,
-                          double out[fuzzy::kLambdaCount]) noexcept;
+                          double out[kLambdaCount]) noexcept;
 
 class TunerStage {
  public:
-  /// Loads the weights named in `config` (a path, or a name under configs/tuners/).
-  /// @throws std::invalid_argument naming the file on any problem.
-  TunerStage(const config::TunerConfig& config, config::ControllerMode mode);
+  /// Runs `tuner` every `update_every` steps (>= 1).
+  /// @throws std::invalid_argument if the network does not take kTunerInputCount inputs
+  TunerStage(GainTuner tuner, int update_every);
 
   /// Proposes gains from step k's signals. Real-time safe.
   Gains update(const PlantState& state, const ForceDemand& demand, const ValveCommand& command);
   void reset();
-  const fuzzy::GainTuner& tuner() const { return tuner_; }
+  const GainTuner& tuner() const { return tuner_; }
   /// Online steps actually applied so far (0 with online learning off).
   std::uint64_t learn_steps() const { return learn_steps_; }
 
  private:
-  fuzzy::GainTuner tuner_;
+  GainTuner tuner_;
   int update_every_;
   std::uint64_t steps_ = 0;
   Gains last_;
@@ -81,8 +81,4 @@ class TunerStage {
   std::uint64_t learn_steps_ = 0;
 };
 
-/// Resolves a tuner weights name: an existing path as given, else
-/// configs/tuners/<name>.json under the source tree or beside the binary.
-std::string resolve_weights_path(const std::string& name_or_path);
-
-}  // namespace hil::sim
+}  // namespace hil::fuzzy

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace hil::sim {
+namespace hil::control {
 
 class OpenLoopTable {
  public:
@@ -24,4 +24,4 @@ class OpenLoopTable {
   mutable std::size_t hint_ = 1;  ///< index i of the last interval [t_{i−1}, t_i)
 };
 
-}  // namespace hil::sim
+}  // namespace hil::control

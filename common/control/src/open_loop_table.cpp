@@ -1,11 +1,11 @@
-#include "hil/sim/open_loop_table.h"
+#include "hil/control/open_loop_table.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 
-namespace hil::sim {
+namespace hil::control {
 
 OpenLoopTable::OpenLoopTable(const std::string& path) {
   std::ifstream in(path);
@@ -54,4 +54,4 @@ double OpenLoopTable::i_sv_m(double t_s) const {
   return v_[i - 1] + w * (v_[i] - v_[i - 1]);
 }
 
-}  // namespace hil::sim
+}  // namespace hil::control
