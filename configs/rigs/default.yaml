@@ -36,6 +36,7 @@ timing:
   depth: 8                # KEEP_LAST depth of the data topics
   observer_depth: 1024    # with observers: what the data topics' writers keep, so an observer's loss is repaired
   status_period_s: 0.5    # RigStatus + Health period of every process
+  stall_timeout_s: 10     # hil launch stops the rig if the plant's cycles stop for this long (0: off)
   # frame_window: 2       # an input claiming a frame more than this beyond the expected one is rejected
                           # (default 2 in lockstep, 50 in realtime; timeouts and periods are at most 3600 s)
   wait_for: [ingest, force_controller, valve_controller, tuner]

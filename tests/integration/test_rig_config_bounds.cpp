@@ -69,5 +69,15 @@ TEST_F(RigFileBounds, TimeoutsHaveAnUpperBound) {
   EXPECT_TRUE(has(e, "timing.status_period_s") && has(e, "[0.01, 3600] s")) << e;
 }
 
+TEST_F(RigFileBounds, StallTimeoutIsOffOrLongerThanTwoStatusPeriods) {
+  EXPECT_EQ(error_of(kDefault, {"timing.stall_timeout_s=0"}), "") << "0 switches the watchdog off";
+  EXPECT_EQ(error_of(kDefault, {"timing.stall_timeout_s=1"}), "") << "2 × 0.5 s: the bound itself loads";
+  for (const std::string v : {"0.9", "-1", "1e12"}) {
+    const std::string e = error_of(kDefault, {"timing.stall_timeout_s=" + v});
+    EXPECT_TRUE(has(e, "timing.stall_timeout_s") && has(e, "status_period_s")) << v << ": " << e;
+  }
+  EXPECT_TRUE(has(error_of(kDefault, {"timing.stall_timeout_s=.nan"}), "timing.stall_timeout_s = .nan: must be a finite"));
+}
+
 }  // namespace
 }  // namespace hil::rig

@@ -366,6 +366,33 @@ TEST(Launch, SecondRigOnTheDomainIsRefused) {
   fs::remove_all(dir);
 }
 
+/// Issue 20, case 11 (the launcher's part): a plant that stops stepping
+/// (here SIGSTOP: the same to the launcher as a livelocked or starved one)
+/// ends the run after timing.stall_timeout_s with result failed naming it,
+/// instead of a rig that waits forever; every child is gone afterwards.
+TEST(Launch, StalledPlantStopsTheRig) {
+  ShmWatch shm({218});
+  const auto dir = temp_dir("stalled");
+  Process p(launch(kDefaultRig, 218,
+                   {"--set", "scenario.duration=60", "--set", "timing.stall_timeout_s=2", "--progress", "0.3",
+                    "--grace", "1"}),
+            dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
+  const std::string out0 = p.output();
+  const auto at = out0.find("started plant (pid ");
+  ASSERT_NE(at, std::string::npos) << out0;
+  const pid_t plant = static_cast<pid_t>(std::stol(out0.substr(at + 19)));
+  ::kill(plant, SIGSTOP);
+  const int code = p.wait(60s);
+  const std::string out = p.output();
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("no progress: the plant ('plant') stayed at cycle "), std::string::npos) << out;
+  EXPECT_NE(out.find("result: failed"), std::string::npos) << out;
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  EXPECT_EQ(join(shm.orphans()), "") << out;
+  fs::remove_all(dir);
+}
+
 TEST(Launch, MonitorSummaryIsWrittenBesideTheRun) {
   ShmWatch shm({213});
   const auto dir = temp_dir("monitor_summary");

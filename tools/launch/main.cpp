@@ -379,6 +379,10 @@ int main(int argc, char** argv) {
 
   auto last_progress = Clock::now();
   auto last_shm_note = Clock::time_point{};
+  // The progress watchdog (timing.stall_timeout_s): the plant's cycle count
+  // and when it last moved; armed by its first step.
+  std::uint64_t plant_cycles = 0;
+  std::optional<Clock::time_point> plant_moved_at;
   std::uint64_t last_progress_rows = 0;
   for (;;) {
     const bool pending_restart =
@@ -458,6 +462,24 @@ int main(int argc, char** argv) {
       }
     }
 
+    if (phase == Phase::running && rig.timing.stall_timeout_s > 0.0) {
+      const auto reports_now = observer.processes();
+      const auto it = reports_now.find(plant_name);
+      const std::uint64_t cycles = it != reports_now.end() && it->second.seen ? it->second.last.cycle_count() : 0;
+      if (cycles != plant_cycles) {  // fewer: a restarted plant, re-armed by its first step
+        plant_cycles = cycles;
+        plant_moved_at = cycles > 0 ? std::optional<Clock::time_point>(now) : std::nullopt;
+      } else if (plant_moved_at && now - *plant_moved_at > std::chrono::duration<double>(rig.timing.stall_timeout_s)) {
+        const std::string why = "no progress: the plant ('" + plant_name + "') stayed at cycle " +
+                                std::to_string(plant_cycles) + " (frame " +
+                                std::to_string(it != reports_now.end() ? it->second.last.stamp().frame_seq() : 0) +
+                                ") for " + fmt::format("{:.1f}", rig.timing.stall_timeout_s) +
+                                " s (timing.stall_timeout_s): stopped, livelocked or starved";
+        failures.push_back(why);
+        spdlog::error("{}", why);
+        enter_stopping("no progress");
+      }
+    }
     if (!foreign_reported && phase != Phase::stopping && check_foreign_rigs()) {
       foreign_reported = true;
       enter_stopping("another rig on the domain");

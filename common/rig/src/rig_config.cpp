@@ -64,6 +64,7 @@ void read_timing(const config::Section& s, TimingConfig& t) {
   t.observer_depth = s.get_int("observer_depth", t.observer_depth);
   t.status_period_s = s.get_double("status_period_s", t.status_period_s);
   t.frame_window = s.get_int("frame_window", t.frame_window);
+  t.stall_timeout_s = s.get_double("stall_timeout_s", t.stall_timeout_s);
   t.wait_for = read_string_list(s, "wait_for", t.wait_for);
 }
 
@@ -213,6 +214,11 @@ Problems TimingConfig::validate(const std::string& k) const {
           k + ".status_period_s", status_period_s, "must be in [0.01, 3600] s");
   require(p, frame_window >= 1 && frame_window <= 1000000, k + ".frame_window", frame_window,
           "must be in [1, 1e6] frames");
+  require(p,
+          stall_timeout_s == 0.0 || (std::isfinite(stall_timeout_s) && stall_timeout_s >= 2.0 * status_period_s &&
+                                     stall_timeout_s <= kMaxTimeoutS),
+          k + ".stall_timeout_s", stall_timeout_s,
+          "must be 0 (off) or in [2 × status_period_s, 3600] s (the plant reports its cycles every status period)");
   for (std::size_t i = 0; i < wait_for.size(); ++i) {
     if (wait_for[i].empty() || wait_for[i].size() > 64) {
       p.push_back({k + ".wait_for[" + std::to_string(i) + "]", wait_for[i], "must be a process name of 1..64 characters"});

@@ -87,6 +87,12 @@ struct TimingConfig {
   /// wants the newest samples, not a backlog (RigConfig::writer_qos_of).
   std::int32_t observer_depth = 1024;
   double status_period_s = 0.5;
+  /// hil launch's progress watchdog: once the plant has started stepping, a
+  /// cycle count (its RigStatus) that does not advance for this long stops
+  /// the rig with result `failed` naming the plant and its last frame (a
+  /// stopped, livelocked or starved plant; the loop itself has no end
+  /// otherwise). [s]; 0: off, else in [2 status periods, 3600].
+  double stall_timeout_s = 10.0;
   /// Default of frame_window per mode: lockstep answers every frame in
   /// order (nothing genuine is ever more than one frame ahead); in real
   /// time a stalled process or an overwritten KEEP_LAST history skips
