@@ -6,7 +6,8 @@
 //
 // Exit codes: 0 no defect; 1 a defect (an undocumented exception, an error
 // that does not name the file; the first ones are printed); 2 command line;
-// 86 an input ran longer than --hang-limit (saved beside the work directory).
+// 86 an input ran longer than --hang-limit (saved beside the work directory);
+// 128 + N stopped by signal N (the results so far are printed).
 // A crash ends the process: build with -DHIL_SANITIZE=address,undefined for
 // the sanitizers' report.
 #include <CLI/CLI.hpp>
@@ -45,11 +46,12 @@ int main(int argc, char** argv) {
   std::string defect_dir;
   cli.add_option("--save-defects", defect_dir, "directory for the inputs of the first defects (defect_<index>)");
   cli.add_option("--log-level", log_level, hil::app::kLogLevels)->capture_default_str();
-  cli.footer("Exit codes: 0 no defect; 1 a defect; 2 command line; 86 a hang (the input is saved).");
+  cli.footer("Exit codes: 0 no defect; 1 a defect; 2 command line; 86 a hang (the input is saved); 128+N signal N.");
   CLI11_PARSE(cli, argc, argv);
 
   try {
     hil::app::setup_logging("fuzz", log_level);
+    hil::app::install_stop_handlers();
     const fs::path root = work_dir.empty() ? fs::temp_directory_path() / ("hil_fuzz_" + std::to_string(::getpid()))
                                            : fs::path(work_dir);
     hil::fuzz::Workspace ws(root, source_dir);
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = nlohmann::json::object();
     std::uint64_t defects = 0;
     for (const auto& name : names) {
+      if (hil::app::stop_requested()) break;
       const auto t = hil::fuzz::make_target(name, ws);
       hil::fuzz::CampaignOptions o;
       o.inputs = inputs;
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
       o.hang_limit_s = hang_limit_s;
       o.hang_file = root.parent_path() / ("hil_fuzz_hang_" + name + "_seed" + std::to_string(seed));
       o.defect_dir = defect_dir;
+      o.stop = [] { return hil::app::stop_requested(); };
       o.progress = [&](const hil::fuzz::CampaignResult& r) {
         spdlog::info("{}: {} of {} inputs, {} accepted, {} named errors, {} defects ({:.0f} inputs/s)", name,
                      r.inputs, inputs, r.accepted, r.named_errors, r.defects,
@@ -90,7 +94,8 @@ int main(int argc, char** argv) {
                  {"defect_examples", r.defect_examples}, {"seed", seed}};
     }
     if (!json_out.empty()) std::ofstream(json_out) << j.dump(2) << "\n";
-    return defects == 0 ? 0 : 1;
+    if (defects > 0) return 1;
+    return hil::app::stop_requested() ? 128 + hil::app::stop_signal() : 0;
   } catch (const std::exception& e) {
     std::cerr << "hil fuzz: error: " << e.what() << "\n";
     return 2;

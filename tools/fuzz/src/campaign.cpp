@@ -252,6 +252,7 @@ CampaignResult run_campaign(const Target& target, const CampaignOptions& options
 
   const std::uint64_t every = std::max<std::uint64_t>(1, options.inputs / 10);
   for (std::uint64_t i = 0; i < options.inputs; ++i) {
+    if (options.stop && options.stop()) break;
     const std::string& base = target.corpus[i % target.corpus.size()];
     const std::string& other = target.corpus[(i / target.corpus.size() + 1) % target.corpus.size()];
     // Every 16th input unmutated corpus: the accepted path stays exercised.

@@ -73,6 +73,7 @@ struct CampaignOptions {
   std::filesystem::path hang_file;  ///< where that input goes
   std::filesystem::path defect_dir;  ///< if set: the first defects' inputs are saved here (defect_<index>)
   std::function<void(const CampaignResult&)> progress;  ///< every ~10 % (may be empty)
+  std::function<bool()> stop;  ///< polled before each input: true ends the campaign early (may be empty)
 };
 
 inline constexpr int kHangExitCode = 86;
