@@ -66,6 +66,13 @@ inline std::vector<pid_t> started_pids(const std::string& output) {
   return out;
 }
 
+/// The PID the launcher reported for process `name` ("started <name> (pid N)"), 0 if none.
+inline pid_t started_pid(const std::string& output, const std::string& name) {
+  const std::string key = "started " + name + " (pid ";
+  const auto at = output.find(key);
+  return at == std::string::npos ? 0 : static_cast<pid_t>(std::stol(output.substr(at + key.size())));
+}
+
 inline bool alive(pid_t pid) { return ::kill(pid, 0) == 0 || errno != ESRCH; }
 
 // File families and ports as hil::transport::ShmSweep names them (its own

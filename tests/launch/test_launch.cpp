@@ -22,6 +22,20 @@ std::vector<std::string> launch(const std::string& rig, int domain, std::vector<
   return a;
 }
 
+/// dir/rig.yaml: the default rig (its scenario by absolute path) recording
+/// to dir/session.db3, with `more` lines of the record block; its text.
+std::string recording_rig(const fs::path& dir, const std::string& more) {
+  std::string text = read_file(kDefaultRig);
+  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
+  EXPECT_NE(text.find(from), std::string::npos) << "the default rig's scenario line changed";
+  if (text.find(from) != std::string::npos) {
+    text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
+  }
+  text += "\nrecord:\n  enabled: true\n  file: " + (dir / "session.db3").string() + "\n" + more;
+  write_file(dir / "rig.yaml", text);
+  return text;
+}
+
 nlohmann::json load_json(const fs::path& p) {
   std::ifstream f(p);
   return nlohmann::json::parse(f);
@@ -90,10 +104,8 @@ TEST(Launch, KilledChildIsNamedAndSwept) {
   Process p(launch(kDefaultRig, 202, {"--set", "scenario.duration=60", "--progress", "0.5"}), dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
   // The ingest process: SIGKILL, no chance to clean up its /dev/shm files.
-  const std::string out0 = p.output();
-  const auto at = out0.find("started ingest (pid ");
-  ASSERT_NE(at, std::string::npos) << out0;
-  const pid_t ingest = static_cast<pid_t>(std::stol(out0.substr(at + 20)));
+  const pid_t ingest = started_pid(p.output(), "ingest");
+  ASSERT_GT(ingest, 0) << p.output();
   ::kill(ingest, SIGKILL);
   const int code = p.wait(30s);
   const std::string out = p.output();
@@ -234,12 +246,7 @@ TEST(Binaries, EveryOneAnswersHelp) {
 TEST(Launch, RecordBlockRecordsTheRun) {
   ShmWatch shm({212});
   const auto dir = temp_dir("record");
-  std::string text = read_file(kDefaultRig);
-  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
-  ASSERT_NE(text.find(from), std::string::npos);
-  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
-  text += "\nrecord:\n  enabled: true\n  file: " + (dir / "session.db3").string() + "\n  exclude: [health]\n";
-  write_file(dir / "rig.yaml", text);
+  const std::string text = recording_rig(dir, "  exclude: [health]\n");
 
   const auto r = run(launch((dir / "rig.yaml").string(), 212,
                             {"--set", "scenario.duration=0.5", "--out", (dir / "rig.csv").string()}),
@@ -285,20 +292,13 @@ TEST(Launch, RecordBlockRecordsTheRun) {
 TEST(Launch, KilledRecorderLeavesTheRigRunning) {
   ShmWatch shm({214});
   const auto dir = temp_dir("killed_recorder");
-  std::string text = read_file(kDefaultRig);
-  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
-  ASSERT_NE(text.find(from), std::string::npos);
-  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
-  text += "\nrecord:\n  enabled: true\n  file: " + (dir / "session.db3").string() + "\n";
-  write_file(dir / "rig.yaml", text);
+  (void)recording_rig(dir, "");
   Process p(launch((dir / "rig.yaml").string(), 214,
                    {"--set", "scenario.duration=4", "--progress", "0.3", "--out", (dir / "rig.csv").string()}),
             dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
-  const std::string out0 = p.output();
-  const auto at = out0.find("started recorder (pid ");
-  ASSERT_NE(at, std::string::npos) << out0;
-  const pid_t recorder = static_cast<pid_t>(std::stol(out0.substr(at + 22)));
+  const pid_t recorder = started_pid(p.output(), "recorder");
+  ASSERT_GT(recorder, 0) << p.output();
   ::kill(recorder, SIGKILL);
   const int code = p.wait(120s);
   const std::string out = p.output();
@@ -378,10 +378,8 @@ TEST(Launch, StalledPlantStopsTheRig) {
                     "--grace", "1"}),
             dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
-  const std::string out0 = p.output();
-  const auto at = out0.find("started plant (pid ");
-  ASSERT_NE(at, std::string::npos) << out0;
-  const pid_t plant = static_cast<pid_t>(std::stol(out0.substr(at + 19)));
+  const pid_t plant = started_pid(p.output(), "plant");
+  ASSERT_GT(plant, 0) << p.output();
   ::kill(plant, SIGSTOP);
   const int code = p.wait(60s);
   const std::string out = p.output();

@@ -132,6 +132,15 @@ TEST(Schema, ValidatorCatchesWhatItShould) {
   EXPECT_FALSE(validate_schema(schema, Json::parse(R"({"a": 1.5, "b": []})")).empty());
 }
 
+/// A monitor on `domain`, loopback only.
+MonitorOptions loopback_options(std::uint32_t domain) {
+  MonitorOptions o;
+  o.participant.domain_id = domain;
+  o.participant.interfaces = {"127.0.0.1"};
+  o.participant.initial_peers = {"127.0.0.1"};
+  return o;
+}
+
 class MonitorEmptyDomain : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -146,10 +155,7 @@ class MonitorEmptyDomain : public ::testing::Test {
 // against the schema, and so is the summary run() writes.
 TEST_F(MonitorEmptyDomain, SnapshotAndSummaryMatchTheSchema) {
   const Json schema = read_json_file(kSchemaFile);
-  MonitorOptions o;
-  o.participant.domain_id = 170;
-  o.participant.interfaces = {"127.0.0.1"};
-  o.participant.initial_peers = {"127.0.0.1"};
+  const MonitorOptions o = loopback_options(170);
   {
     Monitor m(o);
     const Json s = m.tick();
@@ -203,10 +209,7 @@ TEST_F(MonitorEmptyDomain, SnapshotAndSummaryMatchTheSchema) {
 // in the terminal view.
 TEST_F(MonitorEmptyDomain, RejectionsPerReasonAreShown) {
   const Json schema = read_json_file(kSchemaFile);
-  MonitorOptions o;
-  o.participant.domain_id = 171;
-  o.participant.interfaces = {"127.0.0.1"};
-  o.participant.initial_peers = {"127.0.0.1"};
+  const MonitorOptions o = loopback_options(171);
   Monitor m(o);
   transport::ParticipantConfig pc = o.participant;
   pc.name = "plant";

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
@@ -34,6 +35,19 @@ namespace hil::recording::test {
 namespace {
 
 std::vector<std::uint8_t> bytes_of(const hil_idl::PlantState& s) { return encode_cdr(s); }
+
+/// A topic of a registered type, with default QoS.
+std::int64_t add_typed_topic(SessionWriter& w, const char* name, const char* type) {
+  return w.add_topic(name, type, std::string(find_type(type)->resolved_idl()), qos_to_json({}));
+}
+
+/// The four topics a run row joins: truth, state, demand, command (their ids).
+std::array<std::int64_t, 4> add_run_topics(SessionWriter& w) {
+  return {add_typed_topic(w, "hil/plant_truth", "hil_idl::PlantTruth"),
+          add_typed_topic(w, "hil/plant_state", "hil_idl::PlantState"),
+          add_typed_topic(w, "hil/force_demand", "hil_idl::ForceDemand"),
+          add_typed_topic(w, "hil/valve_command", "hil_idl::ValveCommand")};
+}
 
 /// A small finalized session: two topics, 20 messages, a loss.
 fs::path make_session(const fs::path& dir, bool finalize = true, const std::string& name = "s.db3") {
@@ -535,14 +549,8 @@ TEST(RunJoin, RowsPerFrameWithTheGainsRule) {
     w.set_metadata("step_count", "4");
     w.set_metadata("initial_gains", R"({"lambda1":25,"lambda2":10,"lambda3":1,"lambda4":1,"lambda5":10,)"
                                     R"("eps_force":20,"phi_force":1,"eps_valve":100000,"phi_valve":500})");
-    auto topic = [&](const char* name, const char* type) {
-      return w.add_topic(name, type, std::string(find_type(type)->resolved_idl()), qos_to_json({}));
-    };
-    const auto tt = topic("hil/plant_truth", "hil_idl::PlantTruth");
-    const auto ts = topic("hil/plant_state", "hil_idl::PlantState");
-    const auto td = topic("hil/force_demand", "hil_idl::ForceDemand");
-    const auto tc = topic("hil/valve_command", "hil_idl::ValveCommand");
-    const auto tg = topic("hil/gains", "hil_idl::Gains");
+    const auto [tt, ts, td, tc] = add_run_topics(w);
+    const auto tg = add_typed_topic(w, "hil/gains", "hil_idl::Gains");
     w.begin();
     std::int64_t t = 0;
     for (std::uint64_t k = 0; k < 4; ++k) {
@@ -604,13 +612,7 @@ TEST(Export, UndecodableMessageCountedOnceAndNamed) {
   {
     SessionWriter w(p.string(), {});
     w.set_metadata("step_count", "3");
-    auto topic = [&](const char* name, const char* type) {
-      return w.add_topic(name, type, std::string(find_type(type)->resolved_idl()), qos_to_json({}));
-    };
-    const auto tt = topic("hil/plant_truth", "hil_idl::PlantTruth");
-    const auto ts = topic("hil/plant_state", "hil_idl::PlantState");
-    const auto td = topic("hil/force_demand", "hil_idl::ForceDemand");
-    const auto tc = topic("hil/valve_command", "hil_idl::ValveCommand");
+    const auto [tt, ts, td, tc] = add_run_topics(w);
     w.begin();
     std::int64_t t = 0;
     for (std::uint64_t k = 0; k < 3; ++k) {

@@ -148,28 +148,28 @@ TEST(TableRoad, EveryErrorNamesFileAndLine) {
   EXPECT_NE(m.find(":1:"), std::string::npos) << m;
 }
 
-TEST(TableRoad, MissingFileIsAClearError) {
-  const std::string path = (fs::temp_directory_path() / "hil_road_does_not_exist.csv").string();
+/// The message load_road_table(path) throws ("" if it loads).
+std::string load_error(const std::string& path) {
   try {
     (void)load_road_table(path);
-    FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(path), std::string::npos) << m;
-    EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
+    return e.what();
   }
+  return "";
+}
+
+TEST(TableRoad, MissingFileIsAClearError) {
+  const std::string path = (fs::temp_directory_path() / "hil_road_does_not_exist.csv").string();
+  const std::string m = load_error(path);
+  EXPECT_NE(m.find(path), std::string::npos) << m;
+  EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
 }
 
 TEST(TableRoad, DirectoryIsNamedAsADirectory) {
   const std::string path = fs::temp_directory_path().string();
-  try {
-    (void)load_road_table(path);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(path), std::string::npos) << m;
-    EXPECT_NE(m.find("is a directory"), std::string::npos) << m;
-  }
+  const std::string m = load_error(path);
+  EXPECT_NE(m.find(path), std::string::npos) << m;
+  EXPECT_NE(m.find("is a directory"), std::string::npos) << m;
 }
 
 TEST(TableRoad, FactoryLoadsTheFile) {
