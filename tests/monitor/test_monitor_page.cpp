@@ -5,12 +5,22 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <regex>
 
 #include "rig_fixture.h"
 
 namespace hil::monitor::test {
 namespace {
+
+/// "http://127.0.0.1:<port>/" from the monitor's "serving http://127.0.0.1:<port>/" line, "" until it is there.
+std::string served_url(const std::string& log) {
+  const std::string key = "serving http://127.0.0.1:";
+  const auto at = log.find(key);
+  if (at == std::string::npos) return "";
+  std::size_t end = at + key.size();
+  while (end < log.size() && log[end] >= '0' && log[end] <= '9') ++end;
+  if (end == at + key.size() || end >= log.size() || log[end] != '/') return "";
+  return log.substr(at + 8, end + 1 - (at + 8));
+}
 
 TEST(MonitorPage, TablesAndChartsUpdate) {
   const fs::path web = src("tools/web/node_modules");
@@ -28,11 +38,8 @@ TEST(MonitorPage, TablesAndChartsUpdate) {
               dir / "monitor.out", dir / "monitor.err");
     std::string url;
     const auto until = std::chrono::steady_clock::now() + 15s;
-    const std::regex re("serving (http://127\\.0\\.0\\.1:[0-9]+/)");
     while (url.empty() && std::chrono::steady_clock::now() < until && !mon.poll()) {
-      std::smatch m;
-      const std::string err = mon.err();
-      if (std::regex_search(err, m, re)) url = m[1];
+      url = served_url(mon.err());
       if (url.empty()) std::this_thread::sleep_for(50ms);
     }
     ASSERT_FALSE(url.empty()) << mon.err();
