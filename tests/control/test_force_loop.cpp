@@ -150,7 +150,7 @@ TEST(ForceLoop, ReachesLayerWithModelledWheelAccelAndBoundedRoad) {
   EXPECT_NEAR(loop.eta(g), g.eps_force + g.lambda3 * v.b_s_nspm / v.m_s_kg * 140.0, 1e-12);
 }
 
-/// K of ṡ = K + (λ3/m_s) ḟ_a (docs/model-notes.md, "Force loop"), from the
+/// K of ṡ = K + (λ3/m_s) ḟ_a (docs/model.md §4, "Force loop"), from the
 /// true state: the known part of the surface's derivative.
 double known_part(const model::VehicleParams& v, const Gains& g, const PlantState& x) {
   return g.lambda1 * x.dz_s_mps + g.lambda2 * x.ddz_s_mps2 +

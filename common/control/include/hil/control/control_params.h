@@ -29,7 +29,7 @@ enum class WheelAccelSource : std::uint8_t {
   /// PlantState::ddz_u_mps2, the wheel accelerometer (what a rig has). The road
   /// then needs no bound: it is inside the measurement. Default.
   measured,
-  /// Eq. (7) corrected (docs/model-notes.md): z̈_u = (b_s ż_s + k_s z_s
+  /// Eq. (7) corrected (docs/model.md §1): z̈_u = (b_s ż_s + k_s z_s
   /// − (b_s+b_t) ż_u − (k_s+k_t) z_u − f_a)/m_u + f_dis with the road term
   /// f_dis = (b_t ż_r + k_t z_r)/m_u unknown (taken as 0) and dominated by the
   /// reaching gain through a configured bound |f_dis| <= f_dis_bound_mps2.

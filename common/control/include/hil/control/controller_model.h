@@ -36,7 +36,7 @@ double wheel_accel_model(const model::VehicleParams& v, double z_s_m, double dz_
 /// σ = sgn(x_v) ∈ {−1, 0, 1}.
 double valve_pressure_drop_pa(const model::ActuatorParams& a, double sigma, double f_a_n);
 
-/// Actuator force rate, eq. (4) with x_v = B(x_sp) (docs/model-notes.md) [N/s]:
+/// Actuator force rate, eq. (4) with x_v = B(x_sp) (docs/model.md §1) [N/s]:
 ///   ḟ_a = −α A_p² (ż_s − ż_u) − β f_a + γ A_p x_v sqrt(max(0, P_s − sgn(x_v) f_a/A_p))
 /// and, as in the plant, a rate that would push |f_a| beyond P_s A_p (relief)
 /// is cut to 0. `susp_vel_mps` = ż_s − ż_u. Equals the plant's

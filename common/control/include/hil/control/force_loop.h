@@ -1,7 +1,7 @@
 #pragma once
 /// @file force_loop.h
 /// Step 1 of the cascade: the dynamic sliding-mode force loop (eq. 15-25, in
-/// the coherent reading of docs/model-notes.md). It computes the desired
+/// the coherent reading in docs/model.md §4). It computes the desired
 /// actuator force f_d so that body displacement, velocity and acceleration go
 /// to zero; the valve loop (valve_loop.h) makes f_a follow it.
 ///

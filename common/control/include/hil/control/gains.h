@@ -3,7 +3,7 @@
 /// Checking, guarding and presets of the surface coefficients and reaching-law
 /// parameters (hil::Gains) of both loops.
 ///
-/// Conditions (docs/model-notes.md, "Force loop"):
+/// Conditions (docs/model.md §4, "Force loop" and "Gains"):
 ///   λ3 p² + λ2 p + λ1 Hurwitz (eq. 16)  ⇔  λ1, λ2, λ3 > 0  (all of one sign; we fix it positive)
 ///   λ4 p + λ5 Hurwitz (eq. 27)          ⇔  λ4, λ5 > 0
 ///   ε > 0 (eq. 24-25, 33-34) and φ > 0 per loop: ε, φ of the force loop are in
@@ -100,7 +100,7 @@ class GainGuard {
 /// Eq. (37) as printed: λ = (1, 6, 6, 10, 0.2), ε = 20, φ = 0.3 for BOTH loops.
 ///
 /// Faithful, and the tuner's starting point, but not a good fixed design
-/// (docs/model-notes.md): the force surface has roots −0.21 and −0.79 1/s (the
+/// (docs/model.md §4, "Gains"): the force surface has roots −0.21 and −0.79 1/s (the
 /// body drifts, 21 cm on road 1 in the feasibility sketch); the force error
 /// decays at λ5/λ4 = 0.02 1/s; and ε = 20 in units of s_f (N/s²) would need
 /// minutes for the valve loop to reach its surface from a 1 kN error. A single

@@ -5,7 +5,7 @@
 /// the simulator and the valve service select `valve_law: dynamic | ordinary`:
 ///
 ///  - ValveLoop: the dynamic sliding-mode law of eq. (26)-(34), derived from
-///    docs/model-notes.md (the printed expansions 29-31 are not used);
+///    docs/model.md §4 (the printed expansions 29-31 are not used);
 ///  - OrdinarySmcValve: the ordinary sliding-mode comparator of eq. (36).
 ///
 /// Both see the valve through the controllers' own model (ValveLoopParams:
@@ -58,7 +58,7 @@ class ValveLaw {
   virtual double x_v_estimate_m() const noexcept = 0;
 };
 
-/// Dynamic sliding-mode valve law (eq. 26-34), derived from docs/model-notes.md.
+/// Dynamic sliding-mode valve law (eq. 26-34), derived in docs/model.md §4 ("Valve loop").
 ///
 /// Surface (eq. 26), λ4, λ5 > 0 (eq. 27), e = f_a − f_d:
 ///   s_f = λ4 (ḟ_a − ḟ_d) + λ5 e                                     [N/s with λ4 = 1]

@@ -58,7 +58,7 @@ struct GainRange {
 
 /// Ranges of all nine gains. Defaults bracket the paper's starting set (37)
 /// λ = (1, 6, 6, 10, 0.2) and the feasibility sketch's λ = (25, 10, 1) of
-/// model-notes.md with room on both sides; scenarios set their own.
+/// docs/model.md (§5) with room on both sides; scenarios set their own.
 struct GainRanges {
   std::array<GainRange, kGainCount> range{{
       {0.1, 200.0, GainScale::log},   // lambda1

@@ -2,7 +2,7 @@
 /// @file membership.h
 /// Uncertain-mean Gaussian membership functions of the IT2 network, eq. (11)-(12).
 ///
-/// Eq. (11) as corrected in model-notes.md (the printed "1" inside the exponent
+/// Eq. (11) as corrected in docs/model.md (§5; the reading of the paper's notes) (the printed "1" inside the exponent
 /// reads as a zero distance). For input u, centres c1 <= c2 and width sigma > 0:
 ///
 ///   distance_upper(u) = (u - c1)^2  if u < c1

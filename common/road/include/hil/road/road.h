@@ -15,7 +15,7 @@
 ///
 /// ż_r is the derivative of z_r wherever it exists. At a jump (eq. 38 road 1,
 /// the step) ż_r is the one-sided derivative of the piece the instant belongs
-/// to: the jump's impulse is not part of it (docs/model-notes.md, "Roads").
+/// to: the jump's impulse is not part of it (docs/model.md, §2 "Roads").
 ///
 /// Configuration keys (all `road.<field>`, SI units in the name):
 ///
