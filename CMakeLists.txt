@@ -28,6 +28,10 @@ set(HIL_SANITIZE "" CACHE STRING "comma list of -fsanitize= values (empty: none)
 if(HIL_SANITIZE)
   add_compile_options(-fsanitize=${HIL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HIL_SANITIZE})
+  # GCC 12's flow-based warnings misfire on sanitizer-instrumented code (inside
+  # libstdc++'s regex, and on the tests' own operator new/delete pairs): kept
+  # as warnings there, errors in every other build.
+  list(APPEND HIL_WARNINGS -Wno-error=maybe-uninitialized -Wno-error=mismatched-new-delete)
 endif()
 
 # Every project target calls this; generated code (fastddsgen) does not, so its
