@@ -21,7 +21,7 @@ const WriterId kRogue{9, 9, 9};
 
 ValveCommand command(std::uint64_t frame, double i_sv_m) {
   ValveCommand c;
-  c.stamp = {frame, static_cast<std::int64_t>(frame) * 1'000'000};
+  c.stamp = {frame, static_cast<std::int64_t>(frame * 1'000'000ULL)};  // unsigned: a forged 2^63 wraps, defined
   c.i_sv_m = i_sv_m;
   c.s_f_nps = 0.5;
   return c;
