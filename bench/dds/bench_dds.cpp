@@ -23,7 +23,7 @@
 //                        the rig's realtime.sched_fifo_priority (default 0: none)
 //   --hil_dds_thread_priority=Q  SCHED_FIFO priority of every other thread of
 //                        each ring member (Fast DDS's), as the rig's
-//                        realtime.dds_thread_priority (default -1: as P; 0: normal)
+//                        realtime.dds_thread_priority (default -1: P - 1; 0: normal)
 //   --hil_best_effort    BEST_EFFORT instead of RELIABLE (the fastest the ring gets)
 // Internal: --hil_forwarder=<i> --hil_hops=N --hil_wakeup=W (DDS ring member),
 //           --hil_pipe_member (pipe ring member).
@@ -79,7 +79,7 @@ double g_duration_s = 5.0;
 double g_rate_hz = 1000.0;
 int g_domain = 231;
 int g_fifo_priority = 0;         // SCHED_FIFO for the ring's cyclic threads (0: normal scheduling)
-int g_dds_thread_priority = -1;  // SCHED_FIFO for every other thread (-1: as g_fifo_priority)
+int g_dds_thread_priority = -1;  // SCHED_FIFO for every other thread (-1: g_fifo_priority - 1)
 bool g_best_effort = false;      // BEST_EFFORT instead of the rig's RELIABLE
 
 /// The rig's real-time set-up, the same call its services make

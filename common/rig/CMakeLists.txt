@@ -15,7 +15,9 @@ add_library(hil_rig
   src/run_collector.cpp
   src/fault_injection.cpp
   src/type_objects.cpp
-  src/rig_identity.cpp)
+  src/rig_identity.cpp
+  src/shutdown_receipts.cpp
+  src/cpu_watchdog.cpp)
 hil_target_defaults(hil_rig)
 target_include_directories(hil_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rig

@@ -63,10 +63,13 @@ safe_state:
   resume_after: 3         # consecutive fresh commands that end the safe state
 
 realtime:
-  sched_fifo_priority: 0  # lockstep needs no real-time scheduling
+  sched_fifo_priority: 0  # lockstep needs no real-time scheduling (1..99: SCHED_FIFO for the cyclic thread)
+  # dds_thread_priority: -1  # Fast DDS's threads: -1 one below sched_fifo_priority, 0 normal, else below it
   cpu: -1
   mlockall: false
   deadline_periods: 5
+  # cpu_budget: 0.8          # with SCHED_FIFO: a real-time thread that runs more than this share of
+  # cpu_budget_window_s: 1.0 # a window [0.05..60 s] is demoted to SCHED_OTHER (0: no CPU watchdog)
 
 processes:
   plant: {executable: hil-plant, restart: never}

@@ -39,10 +39,12 @@ safe_state:
 
 realtime:
   sched_fifo_priority: 50 # the cyclic thread of every process
-  dds_thread_priority: -1 # Fast DDS's threads of every process (-1: as sched_fifo_priority; 0: normal)
+  dds_thread_priority: -1 # Fast DDS's threads of every process (-1: one below sched_fifo_priority; 0: normal)
   cpu: -1                 # per process below
   mlockall: true
   deadline_periods: 5     # 5 ms at 1 kHz
+  cpu_budget: 0.8         # CPU watchdog: a real-time thread running > 80 % of a window is demoted
+  cpu_budget_window_s: 1.0
 
 processes:
   plant: {executable: hil-plant, restart: never, cpu: 1}

@@ -2,7 +2,7 @@
 # services are fork/exec'ed from the build's bin directory, each test on its
 # own DDS domain (150..199) so ctest -j can run them side by side.
 hil_add_gtest(NAME test_rig_unit
-  SOURCES test_rig_unit.cpp test_inputs.cpp test_rig_config_bounds.cpp
+  SOURCES test_rig_unit.cpp test_inputs.cpp test_rig_config_bounds.cpp test_shutdown_receipts.cpp test_cpu_watchdog.cpp
   LIBS hil_rig
   LABELS "unit")
 

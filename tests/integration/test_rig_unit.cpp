@@ -64,9 +64,12 @@ TEST(RigConfig, RealtimeRigHasDeadlines) {
   EXPECT_FALSE(r.qos_of(Topic::health).deadline_s.has_value());
   EXPECT_EQ(r.realtime.sched_fifo_priority, 50);
   EXPECT_EQ(r.realtime.dds_thread_priority, -1);
-  EXPECT_EQ(r.realtime.effective_dds_thread_priority(), 50);  // -1: as the cyclic thread
+  EXPECT_EQ(r.realtime.effective_dds_thread_priority(), 49);  // -1: one below the cyclic thread
   EXPECT_EQ(load_rig(kRealtime, {"realtime.dds_thread_priority=0"}).realtime.effective_dds_thread_priority(), 0);
   EXPECT_EQ(load_rig(kRealtime, {"realtime.dds_thread_priority=40"}).realtime.effective_dds_thread_priority(), 40);
+  EXPECT_EQ(load_rig(kRealtime, {"realtime.sched_fifo_priority=1"}).realtime.effective_dds_thread_priority(), 0);
+  EXPECT_DOUBLE_EQ(r.realtime.cpu_budget, 0.8);
+  EXPECT_DOUBLE_EQ(r.realtime.cpu_budget_window_s, 1.0);
   EXPECT_EQ(r.process("plant")->cpu, 1);
   EXPECT_EQ(r.process("ingest")->restart, RestartPolicy::on_failure);
 }
@@ -141,6 +144,16 @@ TEST(RigConfig, EveryErrorNamesKeyAndFile) {
   EXPECT_TRUE(has(e, "scenario") && has(e, "no such file")) << e;
   e = error_of({"realtime.dds_thread_priority=-2"});
   EXPECT_TRUE(has(e, "realtime.dds_thread_priority") && has(e, "default.yaml")) << e;
+  // Fast DDS's threads at or above the cyclic thread: refused (issue 20, case 11).
+  for (const char* at : {"realtime.dds_thread_priority=50", "realtime.dds_thread_priority=60"}) {
+    e = error_of({"realtime.sched_fifo_priority=50", at});
+    EXPECT_TRUE(has(e, "realtime.dds_thread_priority") && has(e, "must be below realtime.sched_fifo_priority (50)"))
+        << e;
+  }
+  e = error_of({"realtime.cpu_budget=1.5"});
+  EXPECT_TRUE(has(e, "realtime.cpu_budget") && has(e, "[0, 1]")) << e;
+  e = error_of({"realtime.cpu_budget_window_s=0.001"});
+  EXPECT_TRUE(has(e, "realtime.cpu_budget_window_s")) << e;
   e = error_of({"timing.depth=0", "realtime.sched_fifo_priority=200"});
   EXPECT_TRUE(has(e, "timing.depth") && has(e, "realtime.sched_fifo_priority")) << e;  // every problem at once
 }

@@ -11,7 +11,8 @@
 //   211 Bench.QuickRunReportsEveryFigure       212 Launch.RecordBlockRecordsTheRun
 //   213 Launch.MonitorSummaryIsWrittenBesideTheRun  214 Launch.KilledRecorderLeavesTheRigRunning
 //   215 Launch.SecondRigOnTheDomainIsRefused    216/217 Bridge.BypassCrossesTheLink
-//   218 Launch.StalledPlantStopsTheRig
+//   218 Launch.StalledPlantStopsTheRig          219 Launch.ForeignReaderDoesNotHoldTheShutdown
+//   220 Launch.SpinningRealtimeThreadIsDemoted  221 Launch.ObserversComeAndGoAroundARealtimeRigUnderLoad
 // UDP ports of the DAQ link: 66x0/66x1 per test; discovery server 11830.
 
 #include <fcntl.h>

@@ -9,6 +9,7 @@
 #include <tuple>
 #include <nlohmann/json.hpp>
 
+#include "fifo_hold.h"
 #include "launch_util.h"
 
 namespace hil::launch::test {
@@ -313,6 +314,171 @@ TEST(Launch, KilledRecorderLeavesTheRigRunning) {
   EXPECT_FALSE(j["finalized"].get<bool>());
   EXPECT_GT(j["messages"].get<std::uint64_t>(), 0U) << info.output;
   EXPECT_EQ(join(shm.orphans()), "") << "left by the killed recorder\n" << out;
+  fs::remove_all(dir);
+}
+
+/// The times (first CSV column, 1 ms steps from 0) a run CSV lacks, as "t0..t1" ranges.
+std::string missing_times(const fs::path& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  long expect = 0;
+  std::string out;
+  while (std::getline(f, line)) {
+    const long ms = std::lround(std::stod(line.substr(0, line.find(','))) * 1000.0);
+    if (ms > expect) out += std::to_string(expect) + ".." + std::to_string(ms - 1) + " ms ";
+    expect = ms + 1;
+  }
+  return out + "(last row " + std::to_string(expect - 1) + " ms)";
+}
+
+/// Issue 20, case 5: a reader that matched every rig writer and then never
+/// acknowledges (a reliable hil-monitor, SIGSTOPped once the rig runs: it
+/// stands for any participant outside the rig) holds nobody's shutdown. Before,
+/// every process waited out its 2 s acknowledgement budget on every writer
+/// (the plant 4.5 s) and said so, and now and then one hung in Fast DDS's
+/// teardown until SIGKILL; now each waits only for the rig's observers'
+/// receipts, which the collector and the recorder still give (every row, the
+/// session complete to the last frame), and a hung teardown ends itself
+/// (hil::app::ExitDeadline).
+TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
+  ShmWatch shm({219});
+  const auto dir = temp_dir("foreign_reader");
+  (void)recording_rig(dir, "");
+  Process p(launch((dir / "rig.yaml").string(), 219,
+                   {"--set", "scenario.duration=5", "--progress", "0.3", "--out", (dir / "rig.csv").string()}),
+            dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
+  // The foreign reader joins the running rig (before it, it would fill the
+  // writers' expected reader count: docs/architecture.md, "Shutdown receipts").
+  Process monitor({bin("hil-monitor"), "--rig", (dir / "rig.yaml").string(), "--set", "domain_id=219", "--reliable",
+                   "--log-level", "warn"},
+                  dir / "monitor.log");
+  std::this_thread::sleep_for(1500ms);  // every rig writer has matched the monitor's readers by now
+  monitor.signal(SIGSTOP);
+  const int code = p.wait(120s);
+  monitor.signal(SIGCONT);
+  monitor.signal(SIGTERM);
+  EXPECT_EQ(monitor.wait(30s), 0) << read_file(dir / "monitor.log");
+  const std::string out = p.output();
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("result: ok"), std::string::npos) << out;
+  EXPECT_NE(out.find("rows: 5000 of 5000 collected"), std::string::npos) << out << "\nrows missing at t = "
+                                                                            << missing_times(dir / "rig.csv");
+  EXPECT_EQ(out.find("shutdown budget"), std::string::npos) << "a process waited for the foreign reader\n" << out;
+  EXPECT_EQ(out.find("not acknowledged within"), std::string::npos) << out;
+  EXPECT_EQ(out.find("SIGKILL"), std::string::npos) << "the launcher had to kill a process\n" << out;
+  EXPECT_EQ(out.find("did not stop"), std::string::npos) << out;
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  // The recorder got the last frame of every recorded topic of the loop.
+  const auto sql = run({"/usr/bin/sqlite3", (dir / "session.db3").string(),
+                        "SELECT t.name, MAX(m.frame_seq) FROM messages m JOIN topics t ON t.id = m.topic_id "
+                        "WHERE t.name IN ('hil/plant_truth','hil/plant_state','hil/force_demand','hil/valve_command') "
+                        "GROUP BY t.name ORDER BY t.name"},
+                       dir / "sql.log");
+  ASSERT_EQ(sql.code, 0) << sql.output;  // sqlite3: tools/install-deps.sh
+  EXPECT_EQ(sql.output, "hil/force_demand|4999\nhil/plant_state|4999\nhil/plant_truth|4999\nhil/valve_command|4999\n");
+  EXPECT_EQ(join(shm.orphans()), "") << out;
+  fs::remove_all(dir);
+}
+
+/// dir/rig.yaml: the real-time rig (its scenario by absolute path) with the
+/// force controller's line replaced by `force_line` when given.
+void realtime_rig(const fs::path& dir, const std::string& force_line = "") {
+  std::string text = read_file(src("configs/rigs/realtime.yaml"));
+  const std::string from = "scenario: ../scenarios/paper_road1.yaml";
+  ASSERT_NE(text.find(from), std::string::npos) << "the real-time rig's scenario line changed";
+  text.replace(text.find(from), from.size(), "scenario: " + src("configs/scenarios/paper_road1.yaml"));
+  if (!force_line.empty()) {
+    const std::string line =
+        "  force_controller: {executable: hil-force-controller, restart: on_failure, max_restarts: 3}";
+    ASSERT_NE(text.find(line), std::string::npos) << "the real-time rig's force controller line changed";
+    text.replace(text.find(line), line.size(), force_line);
+  }
+  write_file(dir / "rig.yaml", text);
+}
+
+/// Issue 20, case 11: a real-time thread that spins (the force controller's
+/// cyclic thread at SCHED_FIFO 50, busy for 3 s from step 1500) is demoted by
+/// its process's CPU watchdog within two 0.5 s windows; measured apart (a
+/// sampler at SCHED_FIFO 98 reading /proc), no thread of the rig held a CPU
+/// at a real-time policy longer than that, the spin itself went on (it
+/// ran, now fairly scheduled), and the run ends degraded naming the demotion.
+TEST(Launch, SpinningRealtimeThreadIsDemoted) {
+  if (!fifo_allowed()) GTEST_SKIP() << "SCHED_FIFO refused here (needs CAP_SYS_NICE / an rtprio limit): not run";
+  ShmWatch shm({220});
+  const auto dir = temp_dir("spinning_thread");
+  realtime_rig(dir,
+               "  force_controller: {executable: hil-force-controller, restart: never, "
+               "args: [--inject-spin-after-steps, '1500', --inject-spin-s, '3']}");
+  FifoHoldSampler sampler;
+  Process p(launch((dir / "rig.yaml").string(), 220,
+                   {"--set", "scenario.duration=6", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
+            dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("started force_controller (pid ", 60s)) << p.output();
+  const pid_t force = started_pid(p.output(), "force_controller");
+  ASSERT_GT(force, 0) << p.output();
+  sampler.watch(force);
+  const int code = p.wait(120s);
+  sampler.stop();
+  const std::string out = p.output();
+  ASSERT_TRUE(sampler.sampled_at_fifo());
+  EXPECT_EQ(code, 3) << out;
+  EXPECT_NE(out.find("result: degraded"), std::string::npos) << out;
+  EXPECT_NE(out.find("demoted to SCHED_OTHER"), std::string::npos) << out;
+  EXPECT_NE(out.find("process 'force_controller': the CPU watchdog demoted 1 thread(s)"), std::string::npos) << out;
+  EXPECT_LE(sampler.longest_hold_s(), 1.5) << sampler.longest_holder() << "\n" << out;
+  EXPECT_GE(sampler.ran_s(force, "hil-force-contr"), 1.0) << "the spin ran (demoted, not stopped)";
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  EXPECT_EQ(join(shm.orphans()), "") << out;
+  fs::remove_all(dir);
+}
+
+/// Issue 20, case 11, the stress: a real-time rig on both CPUs of the machine
+/// next to two CPU hogs, while a reliable hil-monitor attaches and detaches
+/// eight times. No thread of the rig holds a CPU at a real-time policy for
+/// longer than two watchdog windows (the sampler above), every process's
+/// watchdog ran and reports its largest share, the run ends (ok or degraded,
+/// never failed or stalled) and nothing is left behind.
+TEST(Launch, ObserversComeAndGoAroundARealtimeRigUnderLoad) {
+  if (!fifo_allowed()) GTEST_SKIP() << "SCHED_FIFO refused here (needs CAP_SYS_NICE / an rtprio limit): not run";
+  ShmWatch shm({221});
+  const auto dir = temp_dir("observers_under_load");
+  realtime_rig(dir);
+  std::vector<std::unique_ptr<Process>> hogs;
+  for (int i = 0; i < 2; ++i) {
+    hogs.push_back(std::make_unique<Process>(std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"},
+                                             dir / ("hog" + std::to_string(i) + ".log")));
+  }
+  FifoHoldSampler sampler;
+  Process p(launch((dir / "rig.yaml").string(), 221,
+                   {"--set", "scenario.duration=10", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
+            dir / "launch.log");
+  ASSERT_TRUE(p.wait_for_output("progress:", 60s)) << p.output();
+  for (const pid_t pid : started_pids(p.output())) sampler.watch(pid);
+  int attached = 0;
+  for (int i = 0; i < 8 && p.running(); ++i) {
+    Process monitor({bin("hil-monitor"), "--rig", (dir / "rig.yaml").string(), "--set", "domain_id=221", "--reliable",
+                     "--log-level", "warn"},
+                    dir / ("monitor" + std::to_string(i) + ".log"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(600 + 80 * i));  // it starts, matches, reads
+    monitor.signal(SIGTERM);
+    EXPECT_EQ(monitor.wait(30s), 0) << read_file(dir / ("monitor" + std::to_string(i) + ".log"));
+    ++attached;
+  }
+  const int code = p.wait(120s);
+  sampler.stop();
+  hogs.clear();  // SIGKILL to their process groups
+  const std::string out = p.output();
+  EXPECT_GE(attached, 4) << out;
+  EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << out;
+  EXPECT_EQ(out.find("timing.stall_timeout_s"), std::string::npos) << out;
+  EXPECT_LE(sampler.longest_hold_s(), 1.0) << sampler.longest_holder() << "\n" << out;
+  std::size_t reports = 0;
+  for (std::size_t at = 0; (at = out.find("CPU watchdog: largest share", at)) != std::string::npos; ++at) ++reports;
+  EXPECT_EQ(reports, 5U) << "every rig process ran its watchdog\n" << out;
+  for (const pid_t pid : started_pids(out)) EXPECT_FALSE(alive(pid)) << pid;
+  EXPECT_EQ(join(shm.orphans()), "") << out;
   fs::remove_all(dir);
 }
 

@@ -12,7 +12,7 @@ namespace {
 
 TEST(RunVerdict, EveryCombinationFollowsTheDocumentedPrecedence) {
   int checked = 0;
-  for (int mask = 0; mask < 128; ++mask) {
+  for (int mask = 0; mask < 256; ++mask) {
     RunFacts f;
     f.interrupted = mask & 1;
     f.stop_signal = SIGINT;
@@ -22,6 +22,7 @@ TEST(RunVerdict, EveryCombinationFollowsTheDocumentedPrecedence) {
     f.rejected_inputs = (mask & 16) ? 7 : 0;
     f.incomplete_rows = (mask & 32) ? 12 : 0;
     if (mask & 64) f.observer_failures = {"observer process 'recorder' failed (signal 9)"};
+    if (mask & 128) f.cpu_demotions = {"process 'plant': the CPU watchdog demoted 1 thread(s)"};
     const RunVerdict v = judge_run(f);
     if (f.interrupted) {
       EXPECT_EQ(v.result, RunResult::interrupted) << mask;
@@ -30,12 +31,12 @@ TEST(RunVerdict, EveryCombinationFollowsTheDocumentedPrecedence) {
       EXPECT_EQ(v.result, RunResult::failed) << mask;
       EXPECT_EQ(v.exit_code, 1) << mask;
       EXPECT_EQ(v.reasons, f.failures) << mask;
-    } else if (mask & (4 | 8 | 16 | 32 | 64)) {
+    } else if (mask & (4 | 8 | 16 | 32 | 64 | 128)) {
       EXPECT_EQ(v.result, RunResult::degraded) << mask;
       EXPECT_EQ(v.exit_code, kDegradedExitCode) << mask;
       // One reason per cause, each naming its count.
       const std::size_t causes = ((mask & 4) != 0) + ((mask & 8) != 0) + ((mask & 16) != 0) + ((mask & 32) != 0) +
-                                  ((mask & 64) != 0);
+                                  ((mask & 64) != 0) + ((mask & 128) != 0);
       ASSERT_EQ(v.reasons.size(), causes) << mask;
       std::string all;
       for (const auto& r : v.reasons) all += r + "\n";
@@ -44,6 +45,7 @@ TEST(RunVerdict, EveryCombinationFollowsTheDocumentedPrecedence) {
       EXPECT_EQ((mask & 16) != 0, all.find("7 input sample") != std::string::npos) << all;
       EXPECT_EQ((mask & 32) != 0, all.find("12 frame") != std::string::npos) << all;
       EXPECT_EQ((mask & 64) != 0, all.find("observer process 'recorder'") != std::string::npos) << all;
+      EXPECT_EQ((mask & 128) != 0, all.find("CPU watchdog demoted") != std::string::npos) << all;
     } else {
       EXPECT_EQ(v.result, RunResult::ok) << mask;
       EXPECT_EQ(v.exit_code, 0) << mask;
@@ -51,7 +53,7 @@ TEST(RunVerdict, EveryCombinationFollowsTheDocumentedPrecedence) {
     }
     ++checked;
   }
-  EXPECT_EQ(checked, 128);
+  EXPECT_EQ(checked, 256);
   EXPECT_EQ(to_string(RunResult::degraded), "degraded");
 }
 

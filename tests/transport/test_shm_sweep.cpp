@@ -135,3 +135,36 @@ TEST_F(ShmSweepTest, NotedProcessFamiliesGoEvenWhenOlderThanTheSnapshot) {
 }
 
 }  // namespace
+
+namespace {
+
+// A process that ends without deleting its participants removes exactly the
+// families whose `_el` it holds open (its own segments and ports), never one
+// it only maps or another process owns.
+TEST_F(ShmSweepTest, RemoveOwnFamiliesTakesOnlyTheFamiliesWhoseLockThisProcessHolds) {
+  for (const char* f : {"fastrtps_port7413", "fastrtps_port7413_el", "sem.fastrtps_port7413_mutex", "fastrtps_abcd",
+                        "fastrtps_abcd_el", "fastrtps_abcd_sl", "fastrtps_port7415", "fastrtps_port7415_el",
+                        "sem.fastrtps_port7415_mutex", "fastrtps_other", "fastrtps_other_el"}) {
+    touch(f);
+  }
+  const int own_port = ::open((dir_ / "fastrtps_port7413_el").c_str(), O_RDONLY);
+  const int own_segment = ::open((dir_ / "fastrtps_abcd_el").c_str(), O_RDONLY);
+  const int mapped_only = ::open((dir_ / "fastrtps_port7415").c_str(), O_RDONLY);  // a peer's port we send to
+  ASSERT_GE(own_port, 0);
+  ASSERT_GE(own_segment, 0);
+  ASSERT_GE(mapped_only, 0);
+  hold_open("fastrtps_other_el");  // another process's family
+  const auto removed = ShmSweep::remove_own_families(dir_.string());
+  ::close(own_port);
+  ::close(own_segment);
+  ::close(mapped_only);
+  EXPECT_EQ(std::set<std::string>(removed.begin(), removed.end()),
+            (std::set<std::string>{"fastrtps_port7413", "fastrtps_port7413_el", "sem.fastrtps_port7413_mutex",
+                                   "fastrtps_abcd", "fastrtps_abcd_el", "fastrtps_abcd_sl"}));
+  for (const char* f : {"fastrtps_port7415", "fastrtps_port7415_el", "sem.fastrtps_port7415_mutex", "fastrtps_other",
+                        "fastrtps_other_el"}) {
+    EXPECT_TRUE(exists(f)) << f;
+  }
+}
+
+}  // namespace

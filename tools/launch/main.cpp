@@ -42,6 +42,7 @@
 #include "hil/sim/report.h"
 #include "verdict.h"
 #include "observer.h"
+#include "hil/app/exit_deadline.h"
 #include "hil/transport/shm_sweep.h"
 #include "supervisor.h"
 
@@ -536,6 +537,12 @@ int main(int argc, char** argv) {
   const bool interrupted = stop_sig != 0;
 
   // ---- after every child is gone ---------------------------------------------
+  // The collector and the launcher's participant go within a bound
+  // (hil::app::ExitDeadline: Fast DDS 2.9.1 can hang deleting a writer).
+  std::optional<hil::app::ExitDeadline> teardown;
+  teardown.emplace(std::chrono::seconds(15), 1,
+                   "hil launch: the collector's and the launcher's own DDS teardown (the run's result is unknown)",
+                   [] { (void)hil::transport::ShmSweep::remove_own_families(); });
   std::string csv_error;
   try {
     observer.stop(std::chrono::milliseconds(interrupted ? 200 : 2000));
@@ -551,6 +558,7 @@ int main(int argc, char** argv) {
   const double loop_wall_s = observer.loop_wall_s();
   const std::uint64_t collector_safe = observer.safe_state_entries();
   observer_storage.reset();  // the launcher's participant: its /dev/shm files go with it
+  teardown.reset();
   const std::vector<std::string> removed = shm.sweep();
   const std::vector<std::string> left = shm.left_by_children();
 
@@ -675,7 +683,14 @@ int main(int argc, char** argv) {
   facts.observer_failures = observer_failures;
   for (const auto& c : sup.children()) facts.restarts += c.restarts;
   facts.safe_state_entries = safe_entries;
-  for (const auto& [name, r] : reports) facts.rejected_inputs += r.seen ? r.last.rejected_inputs() : 0;
+  for (const auto& [name, r] : reports) {
+    facts.rejected_inputs += r.seen ? r.last.rejected_inputs() : 0;
+    if (r.seen && r.last.cpu_demotions() > 0) {
+      facts.cpu_demotions.push_back("process '" + name + "': the CPU watchdog demoted " +
+                                    std::to_string(r.last.cpu_demotions()) +
+                                    " thread(s) that held a CPU past realtime.cpu_budget");
+    }
+  }
   facts.incomplete_rows = collect && rig.mode == hil::rig::TimingMode::realtime ? counts.incomplete_rows : 0;
   const hil::launch::RunVerdict verdict = hil::launch::judge_run(facts);
   int rc = verdict.exit_code;

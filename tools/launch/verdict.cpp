@@ -35,6 +35,7 @@ RunVerdict judge_run(const RunFacts& f) {
                         " input sample(s) rejected (forged, non-finite, out of range or window, or a foreign writer)");
   }
   for (const auto& o : f.observer_failures) v.reasons.push_back(o);
+  for (const auto& c : f.cpu_demotions) v.reasons.push_back(c);
   if (f.incomplete_rows > 0) {
     v.reasons.push_back(std::to_string(f.incomplete_rows) + " frame(s) without a complete row");
   }

@@ -31,6 +31,7 @@ struct RunFacts {
   std::uint64_t rejected_inputs = 0;       ///< input samples the processes rejected
   std::uint64_t incomplete_rows = 0;       ///< frames without a complete row (real time)
   std::vector<std::string> observer_failures;  ///< observers (recorder, monitor) that failed; the rig ran on
+  std::vector<std::string> cpu_demotions;      ///< per process whose CPU watchdog demoted a thread, a sentence
 };
 
 enum class RunResult { ok, degraded, failed, interrupted };

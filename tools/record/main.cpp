@@ -152,6 +152,9 @@ int main(int argc, char** argv) {
 
     hil::transport::Reader<hil_idl::RigCommand> commands(
         rt.participant(), std::string(hil::rig::topic_name(Topic::rig_command)), rig.qos_of(Topic::rig_command));
+    // Receipts (hil/rig/shutdown_receipts.h): the rig's writers stay until
+    // what they sent has arrived here.
+    rt.provide_receipts([&recorder] { return recorder->receipts(); });
     rt.announce_ready();
 
     const std::string base = out;
@@ -242,7 +245,8 @@ int main(int argc, char** argv) {
     }
     // The rig is shutting down: take what is still on its way, then close.
     const auto drain = std::chrono::milliseconds(static_cast<std::int64_t>(drain_s * 1000));
-    recorder->drain(std::chrono::milliseconds(std::min<std::int64_t>(200, drain.count())), drain);
+    recorder->drain(std::chrono::milliseconds(std::min<std::int64_t>(200, drain.count())), drain,
+                    [&rt] { rt.housekeeping(); });
     const std::string reason = rt.stop_reason().empty() ? "stopped" : rt.stop_reason();
     recorder->stop(reason);
     failed_once = failed_once || recorder->state() == rec::RecorderState::failed;

@@ -64,6 +64,15 @@ Recorder::Recorder(transport::Participant& participant, std::vector<RecordTopic>
   for (const auto& t : topics_) {
     if (t.type == nullptr) throw std::invalid_argument("recorder: topic " + t.name + " has no known type");
   }
+  rig_topic_of_.resize(topics_.size());
+  for (std::size_t i = 0; i < topics_.size(); ++i) {
+    for (const auto& t : rig::kTopics) {
+      if (t.data && t.name == topics_[i].name) {
+        rig_topic_of_[i] = t.topic;
+        receipts_.read(t.topic);
+      }
+    }
+  }
   // Reserve every slot's buffer now: the listeners then copy without allocating.
   for (std::size_t i = 0; i < queue_.capacity(); ++i) {
     queue_.try_push([&](Slot& s) { s.bytes.reserve(options_.slot_bytes); });
@@ -130,6 +139,14 @@ void Recorder::open_session(const std::string& path) {
   }
 }
 
+rig::FrameCounts Recorder::receipts() const {
+  std::lock_guard<std::mutex> lock(receipts_mutex_);
+  for (std::size_t i = 0; i < topics_.size() && i < readers_.size(); ++i) {
+    if (rig_topic_of_[i]) receipts_.on_lost(*rig_topic_of_[i], readers_[i]->counters().samples_lost);
+  }
+  return receipts_.receipts();
+}
+
 bool Recorder::wait_matched(std::chrono::nanoseconds timeout, std::int32_t writers) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (const auto& r : readers_) {
@@ -143,6 +160,10 @@ bool Recorder::wait_matched(std::chrono::nanoseconds timeout, std::int32_t write
 void Recorder::on_sample(std::uint16_t topic_index, const transport::SampleMeta& meta,
                          std::optional<std::uint64_t> frame_seq, std::span<const std::uint8_t> cdr) noexcept {
   auto& st = state_of_[topic_index];
+  if (frame_seq && rig_topic_of_[topic_index]) {
+    std::lock_guard<std::mutex> lock(receipts_mutex_);
+    receipts_.on_sample(*rig_topic_of_[topic_index], meta.writer_guid, meta.sequence_number, *frame_seq);
+  }
   const auto s = static_cast<RecorderState>(state_.load(std::memory_order_acquire));
   if (s == RecorderState::paused) {
     st.paused_dropped.fetch_add(1, std::memory_order_relaxed);
@@ -234,7 +255,8 @@ std::vector<RecorderTopicCounters> Recorder::counters() const {
   return out;
 }
 
-bool Recorder::drain(std::chrono::milliseconds quiet, std::chrono::milliseconds max) {
+bool Recorder::drain(std::chrono::milliseconds quiet, std::chrono::milliseconds max,
+                     const std::function<void()>& each_tick) {
   using Clock = std::chrono::steady_clock;
   const auto end = Clock::now() + max;
   auto total_received = [&] {
@@ -248,6 +270,7 @@ bool Recorder::drain(std::chrono::milliseconds quiet, std::chrono::milliseconds 
     flush_now_.store(true, std::memory_order_relaxed);
     cv_.notify_all();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (each_tick) each_tick();
     const std::uint64_t now_received = total_received();
     if (now_received != seen) {
       seen = now_received;

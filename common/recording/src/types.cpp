@@ -149,6 +149,13 @@ void walk_fields(const hil_idl::RigStatus& s, FieldSink& f) {
   f.u64("held_cycles", s.held_cycles());
   f.text("detail", s.detail().to_string());
   f.u64("rig_id", s.rig_id());
+  f.begin_array("sent_frames", s.sent_frames().size(), false);
+  for (const auto n : s.sent_frames()) f.u64("", n);
+  f.end_array();
+  f.begin_array("received_frames", s.received_frames().size(), false);
+  for (const auto n : s.received_frames()) f.u64("", n);
+  f.end_array();
+  f.u64("cpu_demotions", s.cpu_demotions());
 }
 
 void walk_counts(std::string_view name, const std::vector<hil_idl::TopicCount>& v, FieldSink& f) {

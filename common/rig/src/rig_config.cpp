@@ -81,6 +81,8 @@ void read_realtime(const config::Section& s, RealtimeConfig& c) {
   c.cpu = s.get_int("cpu", c.cpu);
   c.mlockall = s.get_bool("mlockall", c.mlockall);
   c.deadline_periods = s.get_double("deadline_periods", c.deadline_periods);
+  c.cpu_budget = s.get_double("cpu_budget", c.cpu_budget);
+  c.cpu_budget_window_s = s.get_double("cpu_budget_window_s", c.cpu_budget_window_s);
 }
 
 void read_processes(const config::Section& s, std::vector<ProcessConfig>& out) {
@@ -232,7 +234,15 @@ Problems RealtimeConfig::validate(const std::string& k) const {
   require(p, sched_fifo_priority >= 0 && sched_fifo_priority <= 99, k + ".sched_fifo_priority", sched_fifo_priority,
           "must be in [0, 99] (0: normal scheduling)");
   require(p, dds_thread_priority >= -1 && dds_thread_priority <= 99, k + ".dds_thread_priority", dds_thread_priority,
-          "must be in [-1, 99] (-1: as sched_fifo_priority, 0: normal scheduling)");
+          "must be in [-1, 99] (-1: one below sched_fifo_priority, 0: normal scheduling)");
+  require(p, dds_thread_priority <= 0 || sched_fifo_priority <= 0 || dds_thread_priority < sched_fifo_priority,
+          k + ".dds_thread_priority", dds_thread_priority,
+          "must be below " + k + ".sched_fifo_priority (" + std::to_string(sched_fifo_priority) +
+              "): a middleware thread that spins at the cyclic thread's priority or above starves it");
+  require(p, std::isfinite(cpu_budget) && cpu_budget >= 0.0 && cpu_budget <= 1.0, k + ".cpu_budget", cpu_budget,
+          "must be in [0, 1] (share of a window; 0: no CPU watchdog)");
+  require(p, std::isfinite(cpu_budget_window_s) && cpu_budget_window_s >= 0.05 && cpu_budget_window_s <= 60.0,
+          k + ".cpu_budget_window_s", cpu_budget_window_s, "must be in [0.05, 60] s");
   require(p, cpu >= -1, k + ".cpu", cpu, "must be a CPU index >= 0, or -1 (no pinning)");
   require(p, std::isfinite(deadline_periods) && deadline_periods >= 1.0 && deadline_periods <= 1e6,
           k + ".deadline_periods", deadline_periods, "must be in [1, 1e6] periods");

@@ -34,6 +34,12 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
       inbox_(guard_, std::size_t{1} << 16),
       commands_(rig.scenario.plant.actuator.spool_stroke_m, options_.window),
       rig_id_(rig_id_from_environment()) {
+  // The row's topics; sensor_frame and road_sample are read but not kept
+  // (the row's road comes from the truth): no one waits for this observer on them.
+  for (const Topic t : {Topic::plant_truth, Topic::plant_state, Topic::force_demand, Topic::valve_command,
+                        Topic::gains}) {
+    receipts_.read(t);
+  }
   register_type_objects();
   participant_ = std::make_unique<transport::Participant>(rig_.participant(options_.name));
   const std::int32_t d = options_.reader_depth;
@@ -60,7 +66,7 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
 }
 
 RunCollector::~RunCollector() {
-  if (announced_) {
+  if (announced_ && !finished_) {
     try {
       announce(hil_idl::PROCESS_STOPPED, "observer done");
     } catch (...) {
@@ -107,7 +113,10 @@ void RunCollector::announce(hil_idl::ProcessState state, const char* detail) {
   s.detail(detail);
   s.cycle_count(counts_.rows);
   s.stamp().frame_seq(next_);
+  received_published_ = receipts();
+  put_counts(received_published_, s.received_frames());
   status_w_->write(s);
+  last_announce_ = std::chrono::steady_clock::now();
   announced_ = true;
 }
 
@@ -145,6 +154,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const PlantTruth v = transport::from_idl(s);
+      receipts_.on_sample(Topic::plant_truth, meta.writer_guid, meta.sequence_number, v.stamp.frame_seq);
       if (truths_ == 0 || v.stamp.frame_seq > newest_truth_) newest_truth_ = v.stamp.frame_seq;
       ++truths_;
       put(v.stamp.frame_seq, kTruth, v, &Partial::truth);
@@ -156,6 +166,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const PlantState v = transport::from_idl(s);
+      receipts_.on_sample(Topic::plant_state, meta.writer_guid, meta.sequence_number, v.stamp.frame_seq);
       put(v.stamp.frame_seq, kState, v, &Partial::state);
     }
   }
@@ -165,6 +176,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const ForceDemand v = transport::from_idl(s);
+      receipts_.on_sample(Topic::force_demand, meta.writer_guid, meta.sequence_number, v.stamp.frame_seq);
       put(v.stamp.frame_seq, kDemand, v, &Partial::demand);
     }
   }
@@ -174,6 +186,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       const ValveCommand v = transport::from_idl(s);
+      receipts_.on_sample(Topic::valve_command, meta.writer_guid, meta.sequence_number, v.stamp.frame_seq);
       if (commands_.offer(v, meta.writer_guid, newest_truth_) != InputFault::none) {
         ++counts_.rejected_commands;
         continue;
@@ -187,6 +200,7 @@ bool RunCollector::take_all() {
       any = true;
       ++counts_.samples;
       ++counts_.gains_sets;
+      receipts_.on_sample(Topic::gains, meta.writer_guid, meta.sequence_number, s.stamp().frame_seq());
       inbox_.push(transport::from_idl(s));
     }
   }
@@ -194,6 +208,8 @@ bool RunCollector::take_all() {
     hil_idl::RigStatus s;
     while (status_r_->take(s, meta)) {
       any = true;
+      const bool ours = s.rig_id() == 0 || rig_id_ == 0 || s.rig_id() == rig_id_;
+      if (ours && s.state() == hil_idl::PROCESS_STOPPED && !s.sent_frames().empty()) receipt_asked_ = true;
       if (s.process().to_string() != options_.plant_name) continue;
       const bool safe = s.state() == hil_idl::PROCESS_SAFE_STATE;
       if (safe != plant_safe_ && s.state() != hil_idl::PROCESS_STARTING) {
@@ -263,7 +279,25 @@ std::size_t RunCollector::poll(std::chrono::nanoseconds timeout) {
     waiter_->wait(timeout);
     take_all();
   }
+  // Receipts for processes that are stopping: at once when one asks, then
+  // as they grow, 10 ms apart at most (shutdown_receipts.h).
+  receipts_wanted_ = receipts_wanted_ || receipt_asked_;
+  if (announced_ && (receipt_asked_ || (receipts_wanted_ && receipts() != received_published_ &&
+                                        std::chrono::steady_clock::now() - last_announce_ >=
+                                            std::chrono::milliseconds(10)))) {
+    announce(hil_idl::PROCESS_RUNNING, "observer ready");
+  }
+  receipt_asked_ = false;
   return drain();
+}
+
+FrameCounts RunCollector::receipts() noexcept {
+  receipts_.on_lost(Topic::plant_truth, truth_r_->counters().samples_lost);
+  receipts_.on_lost(Topic::plant_state, state_r_->counters().samples_lost);
+  receipts_.on_lost(Topic::force_demand, demand_r_->counters().samples_lost);
+  receipts_.on_lost(Topic::valve_command, command_r_->counters().samples_lost);
+  receipts_.on_lost(Topic::gains, gains_r_->counters().samples_lost);
+  return receipts_.receipts();
 }
 
 bool RunCollector::run(std::chrono::nanoseconds idle_timeout, const std::function<bool()>& keep_going) {
@@ -302,6 +336,8 @@ void RunCollector::finish() {
   }
   partial_.clear();
   finished_ = true;
+  // Done reading: no stopping process waits for this observer any more.
+  if (announced_) announce(hil_idl::PROCESS_STOPPED, "observer done");
 }
 
 void RunCollector::interrupt() { waiter_->interrupt(); }

@@ -11,6 +11,8 @@
 #include <thread>
 
 #include "hil/app/app.h"
+#include "hil/app/exit_deadline.h"
+#include "hil/transport/shm_sweep.h"
 #include "hil/rig/realtime.h"
 
 namespace hil::rig {
@@ -71,15 +73,30 @@ int ServiceRuntime::main(int argc, char** argv, const Body& body) {
     stop_reason_ = std::string("error: ") + e.what();
     rc = 1;
   }
+  // The receipts' source lives in the body (hil record's recorder): gone now,
+  // and a stopped observer owes no receipts.
+  receipts_ = nullptr;
   try {
-    drain_writers();
-    final_status();
+    stop_and_drain();
   } catch (const std::exception& e) {
     spdlog::error("final status: {}", e.what());
   }
-  endpoints_.clear();
-  tracked_.clear();
-  participant_.reset();
+  watchdog_.reset();
+  {
+    // Bounded (exit_deadline.h): Fast DDS 2.9.1 can hang deleting a writer
+    // that a reader never acknowledged.
+    hil::app::ExitDeadline deadline(
+        std::chrono::seconds(2), rc,
+        "Fast DDS's teardown of this process's endpoints (a reader that never acknowledged holds a writer: "
+        "docs/architecture.md, \"Shutdown receipts\")",
+        [] {
+          const auto removed = transport::ShmSweep::remove_own_families();
+          spdlog::info("removed this process's {} Fast DDS files from /dev/shm", removed.size());
+        });
+    endpoints_.clear();
+    tracked_.clear();
+    participant_.reset();
+  }
   spdlog::info("stopped ({})", stop_reason().empty() ? "done" : stop_reason());
   return rc;
 }
@@ -116,15 +133,19 @@ void ServiceRuntime::setup(const std::vector<std::string>& sets) {
     command_writer_ = &cw->endpoint;
     track_writer(Topic::rig_command, &command_writer_->core(), 0);
     endpoints_.push_back(std::move(cw));
-    auto sr = std::make_unique<Holder<transport::Reader<hil_idl::RigStatus>>>(
-        *participant_, std::string(topic_name(Topic::rig_status)), rig_.qos_of(Topic::rig_status));
-    peer_status_reader_ = &sr->endpoint;
-    track_reader(Topic::rig_status, &peer_status_reader_->core(), 0);
-    endpoints_.push_back(std::move(sr));
   }
+  // Every process reads the rig's RigStatus: the plant for its start
+  // handshake and its SHUTDOWN's acknowledgements, every writer for the
+  // observers' receipts before it exits, observers for receipt requests.
+  auto sr = std::make_unique<Holder<transport::Reader<hil_idl::RigStatus>>>(
+      *participant_, std::string(topic_name(Topic::rig_status)), rig_.qos_of(Topic::rig_status));
+  peer_status_reader_ = &sr->endpoint;
+  track_reader(Topic::rig_status, &peer_status_reader_->core(), 0);
+  endpoints_.push_back(std::move(sr));
 
   status_.process(name_);
   status_.rig_id(rig_id_from_environment());
+  peers_ = PeerTable(status_.rig_id());
   health_.process(name_);
   proc_last_ = read_proc_self();
   set_state(hil_idl::PROCESS_STARTING, "waiting for peers");
@@ -171,7 +192,7 @@ bool ServiceRuntime::announce_ready() {
 }
 
 bool ServiceRuntime::wait_for_peers_ready() {
-  if (peer_status_reader_ == nullptr) return true;
+  if (role_ != Role::plant) return true;
   std::set<std::string> missing(rig_.timing.wait_for.begin(), rig_.timing.wait_for.end());
   missing.erase(name_);
   std::set<std::string> observers;
@@ -183,6 +204,7 @@ bool ServiceRuntime::wait_for_peers_ready() {
   auto done = [&] { return missing.empty() && observers.size() >= want_observers; };
   while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
     if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
+      peers_.observe(s);
       const std::string who = s.process().to_string();
       // Another launch's process or observer on this domain is not a peer of
       // ours, whatever its name (rig_identity.h; the launcher names it).
@@ -219,6 +241,16 @@ void ServiceRuntime::enter_realtime() {
   const RealtimeReport r = apply_realtime(rig_.realtime, cpu);
   for (const auto& line : r.applied) spdlog::info("real-time: {}", line);
   for (const auto& line : r.warnings) spdlog::warn("real-time: {}", line);
+  if (r.fifo_applied) {
+    spdlog::info("real-time: {}", rt_throttling_text());
+    if (rig_.realtime.cpu_budget > 0.0) {
+      watchdog_ = std::make_unique<CpuWatchdog>(
+          CpuWatchdog::Options{rig_.realtime.cpu_budget, rig_.realtime.cpu_budget_window_s, 99});
+      spdlog::info("real-time: CPU watchdog: a real-time thread that runs more than {} % of {} s is demoted to "
+                   "SCHED_OTHER (realtime.cpu_budget, cpu_budget_window_s)",
+                   rig_.realtime.cpu_budget * 100.0, rig_.realtime.cpu_budget_window_s);
+    }
+  }
 }
 
 std::string ServiceRuntime::stop_reason() const {
@@ -265,13 +297,39 @@ void ServiceRuntime::take_commands() {
   }
 }
 
+bool ServiceRuntime::take_peer_statuses() {
+  bool asked = false;
+  hil_idl::RigStatus s;
+  transport::SampleMeta meta;
+  while (peer_status_reader_->take(s, meta)) {
+    if (s.process().to_string() != name_) asked = peers_.observe(s) || asked;
+  }
+  return asked;
+}
+
 void ServiceRuntime::housekeeping() {
   take_commands();
   const std::int64_t now = monotonic_ns();
   const bool period = now >= next_status_ns_;
+  if (receipts_) {
+    // An observer answers a stopping process at once, then every growth of
+    // its receipts (10 ms apart at most) while processes are stopping.
+    const bool asked = take_peer_statuses();
+    receipts_wanted_ = receipts_wanted_ || asked;
+    const bool grew = receipts_wanted_ && receipts_() != receipts_published_ &&
+                      now - receipts_published_ns_ >= 10'000'000;
+    if (asked || grew) detail_changed_ = true;  // publish_status() below
+  } else if (period) {
+    take_peer_statuses();
+  }
   if (period) {
-    const std::uint64_t mark =
-        stats_.rejected_inputs + stats_.stale_inputs + stats_.skipped_frames + stats_.missed + stats_.held_cycles;
+    const std::uint64_t demotions = watchdog_ ? watchdog_->demotions() : 0;
+    if (demotions != demotions_seen_) {
+      demotions_seen_ = demotions;
+      spdlog::warn("CPU watchdog: {} thread(s) demoted so far; last: {}", demotions, watchdog_->last_demotion());
+    }
+    const std::uint64_t mark = stats_.rejected_inputs + stats_.stale_inputs + stats_.skipped_frames + stats_.missed +
+                               stats_.held_cycles + demotions;
     degraded_ = mark != degraded_mark_;
     degraded_mark_ = mark;
   }
@@ -318,7 +376,13 @@ void ServiceRuntime::publish_status() {
   status_.samples_lost(lost);
   status_.rejected_inputs(stats_.rejected_inputs);
   status_.held_cycles(stats_.held_cycles + stats_.missed);
+  status_.cpu_demotions(watchdog_ ? watchdog_->demotions() : 0);
   status_.detail(detail_);
+  if (receipts_) {
+    receipts_published_ = receipts_();
+    receipts_published_ns_ = monotonic_ns();
+    put_counts(receipts_published_, status_.received_frames());
+  }
   status_writer_->write(status_);
   published_state_ = eff;
   detail_changed_ = false;
@@ -389,35 +453,85 @@ void ServiceRuntime::broadcast_shutdown(const std::string& why) {
   command_.target("");
   command_.argument(why);
   command_writer_->write(command_);
-  (void)command_writer_->core().wait_for_acknowledgments(std::chrono::seconds(2));
-}
-
-void ServiceRuntime::drain_writers() {
-  // Observers (the collector, a recorder) are outside the loop and may lag
-  // behind it on a loaded machine; a sample they lost in transport is sent
-  // again only while its writer exists. So before the endpoints go, every
-  // writer waits for its readers' acknowledgements, within one budget for
-  // all (a dead reader must not hold the shutdown: the launcher's grace is 5 s
-  // and the plant has already waited up to 2 s for its SHUTDOWN to be acknowledged).
-  constexpr auto kBudget = std::chrono::seconds(2);
-  const auto deadline = std::chrono::steady_clock::now() + kBudget;
-  for (const Tracked& t : tracked_) {
-    if (t.writer == nullptr) continue;
-    const auto left = deadline - std::chrono::steady_clock::now();
-    if (left <= std::chrono::nanoseconds::zero() || !t.writer->wait_for_acknowledgments(left)) {
-      spdlog::warn("{}: not every reader acknowledged the last samples within the {} s shutdown budget "
-                   "(a reader that died or stalls; an observer may miss them)",
-                   t.writer->topic_name(), kBudget.count());
+  // Acknowledged by each peer's RigStatus, not by DDS: a reader that is not
+  // the rig's (and may never acknowledge) must not hold the end of the run.
+  std::vector<std::string> peers;
+  for (const auto& p : rig_.timing.wait_for) {
+    if (p != name_) peers.push_back(p);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  std::vector<std::string> missing = peers_.unacknowledged(peers, command_.command_seq());
+  hil_idl::RigStatus s;
+  transport::SampleMeta meta;
+  while (!missing.empty() && std::chrono::steady_clock::now() < deadline) {
+    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10))) {
+      peers_.observe(s);
+      missing = peers_.unacknowledged(peers, command_.command_seq());
     }
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    spdlog::warn("rig command shutdown not acknowledged within 2 s by: {} (stopped or unreachable)", list);
   }
 }
 
-void ServiceRuntime::final_status() {
+void ServiceRuntime::stop_and_drain() {
   if (!participant_ || status_writer_ == nullptr) return;
+  // Observers (the collector, a recorder) are outside the loop and may lag
+  // behind it on a loaded machine; a sample they lost in transport is sent
+  // again only while its writer exists. So the final status lists what was
+  // sent, and the writers stay until every observer's receipt covers it,
+  // within one budget (a dead observer must not hold the shutdown: the
+  // launcher's grace is 5 s and the plant has already waited up to 2 s for
+  // its SHUTDOWN to be acknowledged). Readers without receipts are not waited for.
+  FrameCounts sent{};
+  bool any = false;
+  for (const Tracked& t : tracked_) {
+    if (t.writer == nullptr || !info(t.topic).data) continue;
+    auto& n = sent[static_cast<std::size_t>(t.topic)];
+    n = std::max(n, t.writer->frames_sent());
+    any = any || n > 0;
+  }
+  if (watchdog_) {
+    spdlog::info("CPU watchdog: largest share of a {} s window by a real-time thread {:.0f} %, {} demoted{}",
+                 rig_.realtime.cpu_budget_window_s, watchdog_->max_share() * 100.0, watchdog_->demotions(),
+                 watchdog_->realtime() ? "" : " (the watchdog ran without SCHED_FIFO: it could not preempt a spin)");
+  }
   const std::string why = stop_reason();
   set_state(hil_idl::PROCESS_STOPPED, why.empty() ? detail_ : why.c_str());
+  if (any) {
+    put_counts(sent, status_.sent_frames());
+  } else {
+    status_.sent_frames().clear();
+  }
   publish_status();
-  (void)status_writer_->core().wait_for_acknowledgments(std::chrono::milliseconds(500));
+  if (any) wait_for_receipts(sent);
+  // The final status itself (the plant's SHUTDOWN acknowledgement, the
+  // launcher's last word on this process) gets the repair window of a lost
+  // sample, three heartbeats, whoever its readers are: at most 0.3 s, usually
+  // over the moment every reader has acknowledged it.
+  (void)status_writer_->core().wait_for_acknowledgments(std::chrono::milliseconds(300));
+}
+
+void ServiceRuntime::wait_for_receipts(const FrameCounts& sent) {
+  constexpr auto kBudget = std::chrono::seconds(2);
+  const auto deadline = std::chrono::steady_clock::now() + kBudget;
+  take_peer_statuses();
+  std::vector<PeerTable::Missing> missing = peers_.missing_receipts(sent);
+  hil_idl::RigStatus s;
+  transport::SampleMeta meta;
+  while (!missing.empty() && std::chrono::steady_clock::now() < deadline) {
+    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10))) {
+      if (s.process().to_string() != name_) peers_.observe(s);
+      missing = peers_.missing_receipts(sent);
+    }
+  }
+  for (const auto& m : missing) {
+    spdlog::warn("observer '{}' has {} of {} frames of {} after the {} s shutdown budget (it died or stalls; "
+                 "it may miss the last samples)",
+                 m.observer, m.received, m.sent, topic_name(m.topic), kBudget.count());
+  }
 }
 
 }  // namespace hil::rig

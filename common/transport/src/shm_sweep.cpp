@@ -144,4 +144,24 @@ std::vector<std::string> ShmSweep::sweep() {
   return removed;
 }
 
+std::vector<std::string> ShmSweep::remove_own_families(const std::string& dir) {
+  std::set<std::string> owned;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    std::error_code rec;
+    const std::filesystem::path target = std::filesystem::read_symlink(e.path(), rec);
+    if (rec || target.parent_path() != std::filesystem::path(dir)) continue;
+    const std::string name = target.filename().string();
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, "_el") == 0) owned.insert(family_of(name));
+  }
+  std::vector<std::string> removed;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (owned.count(family_of(name)) == 0) continue;
+    std::error_code rec;
+    if (std::filesystem::remove(e.path(), rec)) removed.push_back(name);
+  }
+  return removed;
+}
+
 }  // namespace hil::transport

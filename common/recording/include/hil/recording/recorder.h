@@ -31,6 +31,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -41,6 +42,7 @@
 #include <vector>
 
 #include "hil/recording/bounded_queue.h"
+#include "hil/rig/shutdown_receipts.h"
 #include "hil/recording/session.h"
 #include "hil/recording/types.h"
 #include "hil/transport/qos.h"
@@ -110,8 +112,10 @@ class Recorder final : public SampleSink {
   void start(const std::string& path);
 
   /// Waits until the queue is empty and committed and nothing new arrived
-  /// for `quiet`, at most `max`. @return true if it got quiet
-  bool drain(std::chrono::milliseconds quiet, std::chrono::milliseconds max);
+  /// for `quiet`, at most `max`, calling `each_tick` every 5 ms meanwhile
+  /// (hil record answers receipt requests there). @return true if it got quiet
+  bool drain(std::chrono::milliseconds quiet, std::chrono::milliseconds max,
+             const std::function<void()>& each_tick = {});
 
   RecorderState state() const noexcept { return static_cast<RecorderState>(state_.load(std::memory_order_acquire)); }
   /// Why the recorder failed ("" if it did not).
@@ -122,6 +126,9 @@ class Recorder final : public SampleSink {
   std::uint64_t recorded() const noexcept { return recorded_total_.load(std::memory_order_relaxed); }
   std::size_t queued() const noexcept { return queue_.size_approx(); }
   const std::vector<RecordTopic>& topics() const noexcept { return topics_; }
+  /// Shutdown receipts of the rig's data topics it reads (hil/rig/shutdown_receipts.h):
+  /// what arrived, in any state (paused, stopped), so the rig's writers stay until then.
+  rig::FrameCounts receipts() const;
 
   void on_sample(std::uint16_t topic_index, const transport::SampleMeta& meta, std::optional<std::uint64_t> frame_seq,
                  std::span<const std::uint8_t> cdr) noexcept override;
@@ -186,6 +193,9 @@ class Recorder final : public SampleSink {
   std::string path_;
 
   std::vector<std::unique_ptr<RecordingReader>> readers_;
+  std::vector<std::optional<rig::Topic>> rig_topic_of_;  // per topic index: the rig data topic it is
+  mutable std::mutex receipts_mutex_;
+  mutable rig::ReceiptTracker receipts_;  // under receipts_mutex_
   std::thread thread_;
 };
 

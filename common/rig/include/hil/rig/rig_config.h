@@ -53,6 +53,7 @@
 /// is forwarded onto the scenario (e.g. scenario.duration=1,
 /// scenario.controller.mode=passive) whether it is a file or inline.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -111,17 +112,24 @@ struct TimingConfig {
 struct RealtimeConfig {
   int sched_fifo_priority = 0;  ///< the cyclic thread; 0: normal scheduling
   /// Every other thread of the process (Fast DDS's receive, event and
-  /// data-sharing threads carry each sample to the cyclic thread): -1 = as
-  /// sched_fifo_priority, 0 = normal scheduling, 1..99 = this priority.
+  /// data-sharing threads carry each sample to the cyclic thread): -1 = one
+  /// below sched_fifo_priority, 0 = normal scheduling, 1..99 = this
+  /// priority, which must be below sched_fifo_priority: a middleware thread
+  /// that spins must not be able to starve the cyclic one (cpu_watchdog.h).
   int dds_thread_priority = -1;
   int cpu = -1;
   bool mlockall = false;
   double deadline_periods = 5.0;
+  /// CPU watchdog (cpu_watchdog.h), with sched_fifo_priority > 0: a
+  /// real-time thread that runs more than this share of a window is
+  /// demoted to SCHED_OTHER [0..1; 0: no watchdog].
+  double cpu_budget = 0.8;
+  double cpu_budget_window_s = 1.0;  ///< the window [s, 0.05..60]
 
   Problems validate(const std::string& prefix = "realtime") const;
   /// dds_thread_priority resolved: 0 (normal) or 1..99
   int effective_dds_thread_priority() const noexcept {
-    return dds_thread_priority < 0 ? sched_fifo_priority : dds_thread_priority;
+    return dds_thread_priority < 0 ? std::max(0, sched_fifo_priority - 1) : dds_thread_priority;
   }
 };
 

@@ -59,6 +59,7 @@
 #include "hil/rig/command_intake.h"
 #include "hil/rig/inputs.h"
 #include "hil/rig/rig_config.h"
+#include "hil/rig/shutdown_receipts.h"
 #include "hil/rig/topic_types.h"
 #include "hil/sim/run_csv.h"
 #include "hil/sim/run_row.h"
@@ -149,6 +150,7 @@ class RunCollector {
   bool take_all();
   bool readers_matched() const noexcept;
   void announce(hil_idl::ProcessState state, const char* detail);
+  FrameCounts receipts() noexcept;
 
   RigConfig rig_;
   RowSink sink_;
@@ -187,6 +189,11 @@ class RunCollector {
   CommandIntake commands_;
   std::uint64_t rig_id_ = 0;  ///< HIL_RIG_ID, in its RigStatus (rig_identity.h)
   std::chrono::steady_clock::time_point last_announce_{};
+  /// Receipts (shutdown_receipts.h) of the topics a row is made of.
+  ReceiptTracker receipts_;
+  FrameCounts received_published_{};
+  bool receipt_asked_ = false;   ///< a stopping process asked: answer at the next poll
+  bool receipts_wanted_ = false; ///< processes are stopping: answer growth too
   CollectorCounts counts_;
 };
 

@@ -48,8 +48,10 @@
 #include <utility>
 #include <vector>
 
+#include "hil/rig/cpu_watchdog.h"
 #include "hil/rig/inputs.h"
 #include "hil/rig/rig_config.h"
+#include "hil/rig/shutdown_receipts.h"
 #include "hil/rig/stats.h"
 #include "hil/rig/topic_types.h"
 #include "hil/transport/transport.h"
@@ -168,8 +170,18 @@ class ServiceRuntime {
   void on_report(std::function<void()> reporter) { reporters_.push_back(std::move(reporter)); }
 
   /// Plant: RigCommand SHUTDOWN to every process with `why` as its argument
-  /// (e.g. "finished"), waiting up to 2 s for the readers to acknowledge it.
+  /// (e.g. "finished"), waiting up to 2 s until every process of
+  /// timing.wait_for acknowledges it in its RigStatus (shutdown_receipts.h;
+  /// a reader outside the rig is not waited for).
   void broadcast_shutdown(const std::string& why);
+
+  /// An observer's receipts (shutdown_receipts.h): `received` gives, per
+  /// topic, 1 + the highest frame_seq received (kNotRead: not read). From
+  /// then on housekeeping() answers every stopping process's STOPPED status
+  /// with a RigStatus carrying them, and again whenever they grow (at most
+  /// every 10 ms), so the rig's writers stay until this observer has
+  /// their last samples. Called until the body returns (then dropped).
+  void provide_receipts(std::function<FrameCounts()> received) { receipts_ = std::move(received); }
 
   /// Seconds of timing.* as a duration.
   static std::chrono::nanoseconds seconds(double s) {
@@ -200,9 +212,13 @@ class ServiceRuntime {
   void publish_status();
   void publish_health(std::int64_t now_ns);
   hil_idl::ProcessState effective_state() const noexcept;
-  /// Every writer's samples acknowledged by its readers before exit (bounded).
-  void drain_writers();
-  void final_status();
+  /// Takes every RigStatus that arrived into peers_. @return true if one asked for receipts
+  bool take_peer_statuses();
+  /// Before exit: RigStatus STOPPED with sent_frames, then the writers stay
+  /// until every observer's receipt covers them, within a 2 s budget.
+  void stop_and_drain();
+  /// Until every observer's receipt covers `sent` (2 s at most).
+  void wait_for_receipts(const FrameCounts& sent);
 
   Role role_;
   std::string summary_;
@@ -239,6 +255,13 @@ class ServiceRuntime {
   ProcSample proc_last_{};
   CycleStats stats_;
   std::vector<std::function<void()>> reporters_;
+  std::unique_ptr<CpuWatchdog> watchdog_;  // real time, cpu_budget > 0
+  std::uint64_t demotions_seen_ = 0;
+  PeerTable peers_{0};
+  std::function<FrameCounts()> receipts_;  // observers only
+  bool receipts_wanted_ = false;           // a process is stopping: answer growth too
+  FrameCounts receipts_published_{};
+  std::int64_t receipts_published_ns_ = 0;
 };
 
 }  // namespace hil::rig

@@ -50,6 +50,16 @@ class WriterCore {
   bool write(const void* sample) noexcept;
   bool write_w_timestamp(const void* sample, std::int64_t source_timestamp_ns) noexcept;
   bool assert_liveliness() noexcept;
+  /// Notes that a sample of frame `frame_seq` was written (Writer<T> calls
+  /// it for stamped types). Real-time path: one relaxed atomic store.
+  void note_frame(std::uint64_t frame_seq) noexcept {
+    if (frame_seq + 1 > frames_sent_.load(std::memory_order_relaxed)) {
+      frames_sent_.store(frame_seq + 1, std::memory_order_relaxed);
+    }
+  }
+  /// 1 + the highest frame_seq written (0: none): a stopping process's
+  /// sent_frames (hil/rig/shutdown_receipts.h).
+  std::uint64_t frames_sent() const noexcept { return frames_sent_.load(std::memory_order_relaxed); }
 
   WriterCounters counters() const noexcept;
   std::int32_t matched_readers() const noexcept;
@@ -75,6 +85,7 @@ class WriterCore {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> failed_{0};
+  std::atomic<std::uint64_t> frames_sent_{0};
 };
 
 class ReaderCore {

@@ -69,6 +69,13 @@ class ShmSweep {
   /// Fast DDS files of `dir` that process `pid` maps or holds open.
   static std::set<std::string> used_by(pid_t pid, const std::string& dir = "/dev/shm");
 
+  /// For a process that must end without deleting its participants
+  /// (hil::app::ExitDeadline): removes the families it owns, those whose
+  /// `_el` lock file it holds open (/proc/self/fd), as Fast DDS would have
+  /// at deletion; another process's families it maps are left alone.
+  /// @return the names removed
+  static std::vector<std::string> remove_own_families(const std::string& dir = "/dev/shm");
+
  private:
   bool in_domain(const std::string& family) const;
 

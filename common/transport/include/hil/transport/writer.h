@@ -43,11 +43,11 @@ class Writer {
                                                    eprosima::fastdds::dds::TypeSupport(new PubSubT()), qos)) {}
 
   /// Publishes `sample`; the source timestamp is the writer's clock now.
-  bool write(const T& sample) noexcept { return core_->write(&sample); }
+  bool write(const T& sample) noexcept { return noted(sample, core_->write(&sample)); }
   /// Publishes `sample` with source timestamp `source_timestamp_ns` (ns since
   /// the epoch of the rig's clock, >= 0), which readers get in SampleMeta.
   bool write(const T& sample, std::int64_t source_timestamp_ns) noexcept {
-    return core_->write_w_timestamp(&sample, source_timestamp_ns);
+    return noted(sample, core_->write_w_timestamp(&sample, source_timestamp_ns));
   }
   /// For liveliness manual_by_topic (also manual_by_participant).
   bool assert_liveliness() noexcept { return core_->assert_liveliness(); }
@@ -63,6 +63,14 @@ class Writer {
   const detail::WriterCore& core() const noexcept { return *core_; }
 
  private:
+  /// A written stamped sample's frame goes into the core's frames_sent().
+  bool noted(const T& sample, bool ok) noexcept {
+    if constexpr (requires { sample.stamp().frame_seq(); }) {
+      if (ok) core_->note_frame(sample.stamp().frame_seq());
+    }
+    return ok;
+  }
+
   std::unique_ptr<detail::WriterCore> core_;
 };
 

@@ -1,0 +1,253 @@
+// PeerTable (shutdown_receipts.h): whom a stopping process waits for, checked
+// against the protocol's rules written out case by case, and by brute force
+// over every combination of one observer's receipt and one writer's frames.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "hil/rig/shutdown_receipts.h"
+
+namespace hil::rig {
+namespace {
+
+constexpr std::uint64_t kRig = 0x1234;
+
+hil_idl::RigStatus status(const std::string& name, hil_idl::ProcessState state, const std::string& detail,
+                          std::uint64_t rig_id = kRig) {
+  hil_idl::RigStatus s;
+  s.process(name);
+  s.state(state);
+  s.detail(detail);
+  s.rig_id(rig_id);
+  return s;
+}
+
+FrameCounts none() { return FrameCounts{}; }
+
+FrameCounts receipts(std::uint64_t value) {
+  FrameCounts r;
+  r.fill(kNotRead);
+  for (const auto& t : kTopics) {
+    if (t.data) r[static_cast<std::size_t>(t.topic)] = value;
+  }
+  return r;
+}
+
+hil_idl::RigStatus observer(const std::string& name, const FrameCounts& got, std::uint64_t rig_id = kRig,
+                            hil_idl::ProcessState state = hil_idl::PROCESS_RUNNING) {
+  hil_idl::RigStatus s = status(name, state, "observer ready", rig_id);
+  put_counts(got, s.received_frames());
+  return s;
+}
+
+std::size_t idx(Topic t) { return static_cast<std::size_t>(t); }
+
+TEST(ShutdownReceipts, AStoppingProcessWaitsOnlyForObserversWithReceipts) {
+  PeerTable table(kRig);
+  FrameCounts sent = none();
+  sent[idx(Topic::plant_state)] = 2000;  // frames 0..1999 written
+  // Nobody known yet: nothing to wait for (a rig without observers exits at once).
+  EXPECT_TRUE(table.missing_receipts(sent).empty());
+  // A loop service and a monitor-like reader (no receipts) are never waited for.
+  table.observe(status("force_controller", hil_idl::PROCESS_RUNNING, "ready"));
+  table.observe(status("monitor", hil_idl::PROCESS_RUNNING, "observer without receipts"));
+  EXPECT_TRUE(table.missing_receipts(sent).empty());
+  // An observer that has frames up to 1997: waited for, named with what it has.
+  table.observe(observer("collector", receipts(1998)));
+  auto m = table.missing_receipts(sent);
+  ASSERT_EQ(m.size(), 1U);
+  EXPECT_EQ(m[0].observer, "collector");
+  EXPECT_EQ(m[0].topic, Topic::plant_state);
+  EXPECT_EQ(m[0].received, 1998U);
+  EXPECT_EQ(m[0].sent, 2000U);
+  // Its newer receipt covers the last frame: done.
+  table.observe(observer("collector", receipts(2000)));
+  EXPECT_TRUE(table.missing_receipts(sent).empty());
+  // More than was sent (another writer's later frames) also covers it.
+  table.observe(observer("collector", receipts(5000)));
+  EXPECT_TRUE(table.missing_receipts(sent).empty());
+}
+
+TEST(ShutdownReceipts, StoppedSafeAndForeignObserversAreNotWaitedFor) {
+  FrameCounts sent = none();
+  sent[idx(Topic::valve_command)] = 10;
+  {
+    PeerTable table(kRig);
+    table.observe(observer("recorder", receipts(0), kRig, hil_idl::PROCESS_STOPPED));
+    table.observe(observer("rec2", receipts(0), kRig, hil_idl::PROCESS_SAFE_STATE));
+    table.observe(observer("other_rig_recorder", receipts(0), 0x9999));
+    EXPECT_TRUE(table.missing_receipts(sent).empty());
+  }
+  {
+    // A paused or degraded observer still reads: waited for. By hand (id 0)
+    // on either side counts as the rig's.
+    PeerTable table(kRig);
+    table.observe(observer("paused", receipts(0), kRig, hil_idl::PROCESS_PAUSED));
+    table.observe(observer("degraded", receipts(0), kRig, hil_idl::PROCESS_DEGRADED));
+    table.observe(observer("by_hand", receipts(0), 0));
+    EXPECT_EQ(table.missing_receipts(sent).size(), 3U);
+    PeerTable by_hand_table(0);
+    by_hand_table.observe(observer("any", receipts(0), 0x9999));
+    EXPECT_EQ(by_hand_table.missing_receipts(sent).size(), 1U);
+  }
+  {
+    // An observer that stops after its receipt was incomplete is no longer waited for.
+    PeerTable table(kRig);
+    table.observe(observer("collector", receipts(3)));
+    EXPECT_EQ(table.missing_receipts(sent).size(), 1U);
+    table.observe(observer("collector", receipts(3), kRig, hil_idl::PROCESS_STOPPED));
+    EXPECT_TRUE(table.missing_receipts(sent).empty());
+  }
+}
+
+TEST(ShutdownReceipts, TopicsNotReadOrNotDataAreNotWaitedFor) {
+  PeerTable table(kRig);
+  FrameCounts got = receipts(0);
+  got[idx(Topic::road_sample)] = kNotRead;  // a recorder without road_sample
+  table.observe(observer("recorder", got));
+  FrameCounts sent = none();
+  sent[idx(Topic::road_sample)] = 100;
+  sent[idx(Topic::health)] = 100;  // not a data topic (many writers): never receipted
+  EXPECT_TRUE(table.missing_receipts(sent).empty());
+  // A short receipt (an older peer) means "not read" for the topics it leaves out.
+  hil_idl::RigStatus s = observer("short", got);
+  s.received_frames().resize(2);  // sensor_frame, plant_truth only
+  table.observe(s);
+  sent[idx(Topic::plant_truth)] = 1;
+  const auto m = table.missing_receipts(sent);
+  ASSERT_EQ(m.size(), 2U);  // recorder and short both lack plant_truth frame 0
+  for (const auto& x : m) EXPECT_EQ(x.topic, Topic::plant_truth);
+}
+
+TEST(ShutdownReceipts, BruteForceOverReceiptAndSentFrames) {
+  // For every (received, sent) pair on every data topic: waited for exactly
+  // when something was sent and the receipt is below it.
+  for (const auto& t : kTopics) {
+    if (!t.data) continue;
+    for (std::uint64_t got = 0; got <= 6; ++got) {
+      for (std::uint64_t n = 0; n <= 6; ++n) {
+        PeerTable table(kRig);
+        FrameCounts r = receipts(kNotRead);
+        r[idx(t.topic)] = got;
+        table.observe(observer("o", r));
+        FrameCounts sent = none();
+        sent[idx(t.topic)] = n;
+        EXPECT_EQ(table.missing_receipts(sent).size(), (n > 0 && got < n) ? 1U : 0U)
+            << t.name << " received " << got << " sent " << n;
+      }
+    }
+  }
+}
+
+TEST(ShutdownReceipts, AStoppingStatusAsksForReceipts) {
+  PeerTable table(kRig);
+  EXPECT_FALSE(table.observe(status("ingest", hil_idl::PROCESS_RUNNING, "ready")));
+  hil_idl::RigStatus s = status("ingest", hil_idl::PROCESS_STOPPED, "shutdown");
+  EXPECT_FALSE(table.observe(s));  // stopped with nothing sent
+  FrameCounts sent = none();
+  sent[idx(Topic::plant_state)] = 7;
+  put_counts(sent, s.sent_frames());
+  EXPECT_TRUE(table.observe(s));
+  s.rig_id(0x9999);
+  EXPECT_FALSE(table.observe(s));  // another launch's process is not ours to answer
+}
+
+TEST(ShutdownReceipts, CommandAcknowledgedByLastCommandSeqOrStop) {
+  PeerTable table(kRig);
+  const std::vector<std::string> peers{"ingest", "force_controller", "valve_controller"};
+  EXPECT_EQ(table.unacknowledged(peers, 3), peers);  // never seen: not acknowledged
+  hil_idl::RigStatus s = status("ingest", hil_idl::PROCESS_RUNNING, "ready");
+  s.last_command_seq(2);
+  table.observe(s);
+  s.process("force_controller");
+  s.last_command_seq(3);
+  table.observe(s);
+  s.process("valve_controller");
+  s.last_command_seq(0);
+  s.state(hil_idl::PROCESS_STOPPED);  // stopped before the command: nothing left to stop
+  table.observe(s);
+  EXPECT_EQ(table.unacknowledged(peers, 3), std::vector<std::string>{"ingest"});
+  s.process("ingest");
+  s.state(hil_idl::PROCESS_RUNNING);
+  s.last_command_seq(4);
+  table.observe(s);
+  EXPECT_TRUE(table.unacknowledged(peers, 3).empty());
+  // Another rig's process of the same name does not acknowledge for ours.
+  PeerTable fresh(kRig);
+  s.rig_id(0x9999);
+  fresh.observe(s);
+  EXPECT_EQ(fresh.unacknowledged({"ingest"}, 3), std::vector<std::string>{"ingest"});
+}
+
+std::array<std::uint8_t, 16> guid(std::uint8_t id) {
+  std::array<std::uint8_t, 16> g{};
+  g[15] = id;
+  return g;
+}
+
+TEST(ReceiptTracker, AHoleHoldsTheReceiptUntilRepairedOrReportedLost) {
+  ReceiptTracker r;
+  r.read(Topic::plant_state);
+  const auto i = idx(Topic::plant_state);
+  EXPECT_EQ(r.receipts()[i], 0U);                    // read, nothing yet
+  EXPECT_EQ(r.receipts()[idx(Topic::gains)], kNotRead);  // not read
+  r.on_sample(Topic::plant_state, guid(1), 1, 0);
+  r.on_sample(Topic::plant_state, guid(1), 2, 1);
+  EXPECT_EQ(r.receipts()[i], 2U);
+  r.on_sample(Topic::plant_state, guid(1), 4, 3);  // 3 lost in transport, for now
+  EXPECT_EQ(r.receipts()[i], 2U) << "frame 2 may still be repaired: the writer must stay";
+  r.on_sample(Topic::plant_state, guid(1), 3, 2);  // the repair
+  EXPECT_EQ(r.receipts()[i], 4U);
+  r.on_sample(Topic::plant_state, guid(1), 6, 5);
+  EXPECT_EQ(r.receipts()[i], 4U);
+  r.on_lost(Topic::plant_state, 1);  // DDS: seq 5 is gone for good (a GAP)
+  EXPECT_EQ(r.receipts()[i], 6U);
+}
+
+TEST(ReceiptTracker, LateJoinerAndRestartedWriter) {
+  ReceiptTracker r;
+  r.read(Topic::valve_command);
+  const auto i = idx(Topic::valve_command);
+  // A recorder started mid-run: the writer's numbering starts before it.
+  r.on_sample(Topic::valve_command, guid(1), 500, 499);
+  EXPECT_EQ(r.receipts()[i], 500U);
+  r.on_sample(Topic::valve_command, guid(1), 501, 500);
+  // The valve controller restarted: a new writer numbered from 1, frames go on.
+  r.on_sample(Topic::valve_command, guid(2), 1, 520);
+  EXPECT_EQ(r.receipts()[i], 521U);
+  r.on_sample(Topic::valve_command, guid(2), 3, 522);
+  EXPECT_EQ(r.receipts()[i], 521U);  // its seq 2 is missing
+  r.on_sample(Topic::valve_command, guid(2), 2, 521);
+  EXPECT_EQ(r.receipts()[i], 523U);
+}
+
+TEST(ReceiptTracker, EveryArrivalOrderOfFiveSamples) {
+  // Oracle: after each arrival the receipt is 1 + the highest frame (frame =
+  // seq - 1) at any moment so far when the arrived sequence numbers had no
+  // hole between the lowest and the highest (the tracker cannot know what
+  // came before the lowest it saw: a late joiner's start).
+  std::array<int, 5> order{1, 2, 3, 4, 5};
+  int permutations = 0;
+  do {
+    ReceiptTracker r;
+    r.read(Topic::force_demand);
+    std::set<int> arrived;
+    std::uint64_t want = 0;
+    for (const int seq : order) {
+      r.on_sample(Topic::force_demand, guid(7), static_cast<std::uint64_t>(seq), static_cast<std::uint64_t>(seq - 1));
+      arrived.insert(seq);
+      const int first = *arrived.begin();
+      const int last = *arrived.rbegin();
+      const bool contiguous = static_cast<int>(arrived.size()) == last - first + 1;
+      if (contiguous) want = std::max<std::uint64_t>(want, static_cast<std::uint64_t>(last));
+      EXPECT_EQ(r.receipts()[idx(Topic::force_demand)], want);
+    }
+    ++permutations;
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(permutations, 120);
+}
+
+}  // namespace
+}  // namespace hil::rig
