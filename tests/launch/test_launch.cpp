@@ -354,7 +354,15 @@ TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
   Process monitor({bin("hil-monitor"), "--rig", (dir / "rig.yaml").string(), "--set", "domain_id=219", "--reliable",
                    "--log-level", "warn"},
                   dir / "monitor.log");
-  std::this_thread::sleep_for(1500ms);  // every rig writer has matched the monitor's readers by now
+  // Stopped late in the run, when every rig writer has long matched it: a
+  // reliable reader that stops acknowledging can also hang Fast DDS 2.9.1's
+  // writer mid-run (the heartbeat's gap loop under the writer mutex,
+  // docs/architecture.md), which this test is not about.
+  const auto step_of = [](const std::string& out) {
+    const auto at = out.rfind("progress: step ");
+    return at == std::string::npos ? 0L : std::stol(out.substr(at + 15));
+  };
+  for (int i = 0; i < 1200 && step_of(p.output()) < 4000 && p.running(); ++i) std::this_thread::sleep_for(50ms);
   monitor.signal(SIGSTOP);
   const int code = p.wait(120s);
   monitor.signal(SIGCONT);
