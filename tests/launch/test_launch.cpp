@@ -444,10 +444,10 @@ TEST(Launch, SpinningRealtimeThreadIsDemoted) {
 
 /// Issue 20, case 11, the stress: a real-time rig on both CPUs of the machine
 /// next to two CPU hogs, while a reliable hil-monitor attaches and detaches
-/// eight times. No thread of the rig holds a CPU at a real-time policy for
-/// longer than two watchdog windows (the sampler above), every process's
-/// watchdog ran and reports its largest share, the run ends (ok or degraded,
-/// never failed or stalled) and nothing is left behind.
+/// eight times, then Ctrl-C. No thread of the rig holds a CPU at a real-time
+/// policy for longer than two watchdog windows (the sampler above), every
+/// process's watchdog ran and reports its largest share, the run ends
+/// interrupted (never failed or stalled) and nothing is left behind.
 TEST(Launch, ObserversComeAndGoAroundARealtimeRigUnderLoad) {
   if (!fifo_allowed()) GTEST_SKIP() << "SCHED_FIFO refused here (needs CAP_SYS_NICE / an rtprio limit): not run";
   ShmWatch shm({221});
@@ -460,7 +460,7 @@ TEST(Launch, ObserversComeAndGoAroundARealtimeRigUnderLoad) {
   }
   FifoHoldSampler sampler;
   Process p(launch((dir / "rig.yaml").string(), 221,
-                   {"--set", "scenario.duration=10", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
+                   {"--set", "scenario.duration=60", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
             dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress:", 60s)) << p.output();
   for (const pid_t pid : started_pids(p.output())) sampler.watch(pid);
@@ -474,12 +474,15 @@ TEST(Launch, ObserversComeAndGoAroundARealtimeRigUnderLoad) {
     EXPECT_EQ(monitor.wait(30s), 0) << read_file(dir / ("monitor" + std::to_string(i) + ".log"));
     ++attached;
   }
+  // Eight attachments whatever the machine's speed: then Ctrl-C ends the run.
+  p.signal(SIGINT);
   const int code = p.wait(120s);
   sampler.stop();
   hogs.clear();  // SIGKILL to their process groups
   const std::string out = p.output();
-  EXPECT_GE(attached, 4) << out;
-  EXPECT_TRUE(code == 0 || code == 3) << code << "\n" << out;
+  EXPECT_EQ(attached, 8) << out;
+  EXPECT_EQ(code, 130) << "interrupted, nothing failed\n" << out;
+  EXPECT_NE(out.find("result: interrupted"), std::string::npos) << out;
   EXPECT_EQ(out.find("timing.stall_timeout_s"), std::string::npos) << out;
   EXPECT_LE(sampler.longest_hold_s(), 1.0) << sampler.longest_holder() << "\n" << out;
   std::size_t reports = 0;
