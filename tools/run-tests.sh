@@ -14,4 +14,10 @@ if grep -q '^HIL_WITH_RIG:BOOL=ON' build/CMakeCache.txt 2>/dev/null; then
 fi
 jobs="${HIL_TEST_JOBS:-$(nproc)}"
 # Multi-process tests use distinct DDS domain ids, so they may run in parallel.
-ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
+# A failure also ends the output with a short digest of every failed test's
+# assertion lines (tools/test-digest.sh): a log cut to its tail still says why.
+ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600 || {
+  rc=$?
+  bash tools/test-digest.sh build
+  exit "$rc"
+}

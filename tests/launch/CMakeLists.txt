@@ -6,11 +6,14 @@
 # nothing beside other tests. It runs alone. (Beside it, in a suite run here,
 # Launch.MonitorSummaryIsWrittenBesideTheRun's collector lost 34 of 7000 rows;
 # starvation by those threads is the likely cause, not reproduced on demand.)
+# The two CPU-watchdog tests run alone too: one spins a SCHED_FIFO thread, the
+# other loads both CPUs with hogs on purpose. With no cost data (a clean clone)
+# CTest starts them side by side, and in CI both failed that way.
 hil_add_gtest(NAME test_launch
   SOURCES test_launch.cpp test_bridge.cpp
   LIBS hil_transport nlohmann_json::nlohmann_json
   LABELS "integration;dds"
-  SERIAL_MATCHING "^Bench[.]QuickRun")
+  SERIAL_MATCHING "^(Bench[.]QuickRun|Launch[.](SpinningRealtimeThreadIsDemoted|ObserversComeAndGoAroundARealtimeRigUnderLoad))$")
 target_compile_definitions(test_launch PRIVATE HIL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 # The binaries the tests run, those this tree builds (checked once every
 # directory is configured: bench/ comes after tests/).

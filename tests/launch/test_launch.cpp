@@ -460,7 +460,7 @@ TEST(Launch, ObserversComeAndGoAroundARealtimeRigUnderLoad) {
   }
   FifoHoldSampler sampler;
   Process p(launch((dir / "rig.yaml").string(), 221,
-                   {"--set", "scenario.duration=60", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
+                   {"--set", "scenario.duration=600", "--set", "realtime.cpu_budget_window_s=0.5", "--progress", "0.5"}),
             dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress:", 60s)) << p.output();
   for (const pid_t pid : started_pids(p.output())) sampler.watch(pid);

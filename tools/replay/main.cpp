@@ -262,7 +262,10 @@ int main(int argc, char** argv) {
   rec::ReplayStats st;
   try {
     st = replayer->run(control);
-    replayer->wait_acknowledged(std::chrono::seconds(2));
+    if (!replayer->wait_acknowledged(std::chrono::seconds(2))) {
+      spdlog::warn("not every reliable reader acknowledged every sample within 2 s of the end: a slow or stopped "
+                   "reader may have missed the last ones");
+    }
   } catch (const std::exception& e) {
     done = true;
     watcher.join();

@@ -163,6 +163,7 @@ Replayer::Replayer(transport::Participant& participant, const SessionReader& ses
     } else {
       q = qos_from_json(nlohmann::json::parse(t->qos_json));
     }
+    if (!q.heartbeat_period_s) q.heartbeat_period_s = kReplayHeartbeatPeriod_s;
     out_of_topic_[t->id] = outs_.size();
     outs_.push_back({t->id, name, make_replay_writer(*t->type, participant_, name, q)});
   }

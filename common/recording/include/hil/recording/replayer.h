@@ -35,6 +35,9 @@ class Participant;
 
 namespace hil::recording {
 
+/// Heartbeat period [s] of a replay writer whose QoS sets none (as the rig's topics).
+inline constexpr double kReplayHeartbeatPeriod_s = 0.1;
+
 struct ReplayOptions {
   double rate = 1.0;                          ///< > 0: 2 = twice as fast
   bool as_fast_as_possible = false;           ///< ignore the timing
@@ -43,7 +46,11 @@ struct ReplayOptions {
   int loops = 1;                              ///< times through the window; 0: until stopped
   std::vector<std::string> topics;            ///< names or rig keys; empty: every topic of a known type
   std::map<std::string, std::string> remap;   ///< recorded name -> published name
-  std::map<std::string, transport::QosConfig> qos;  ///< per recorded name; default: the session's
+  /// Per recorded name; default: the session's. A reliable writer whose QoS
+  /// sets no heartbeat period gets kReplayHeartbeatPeriod_s (the rig's own
+  /// default), not Fast DDS's 3 s: a burst that overflows a socket buffer
+  /// (--fast) is repaired in a tenth of a second, before the replay ends.
+  std::map<std::string, transport::QosConfig> qos;
   bool start_paused = false;
   std::chrono::microseconds spin{300};        ///< busy-wait before each due time
   std::size_t prefetch = 16384;               ///< messages read ahead
