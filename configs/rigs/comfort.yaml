@@ -17,7 +17,7 @@ domain_id: 0
 timing:
   wait_for: [ingest, force_controller, valve_controller, tuner]
 processes:
-  plant: {executable: hil-plant, restart: never}
+  plant: {executable: hil-plant, role: plant, restart: never}
   ingest: {executable: hil-ingest, restart: never}
   force_controller: {executable: hil-force-controller, restart: never}
   valve_controller: {executable: hil-valve-controller, restart: never}

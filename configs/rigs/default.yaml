@@ -72,7 +72,7 @@ realtime:
   # cpu_budget_window_s: 1.0 # a window [0.05..60 s] is demoted to SCHED_OTHER (0: no CPU watchdog)
 
 processes:
-  plant: {executable: hil-plant, restart: never}
+  plant: {executable: hil-plant, role: plant, restart: never}
   ingest: {executable: hil-ingest, restart: never}
   force_controller: {executable: hil-force-controller, restart: never}
   valve_controller: {executable: hil-valve-controller, restart: never}

@@ -47,7 +47,7 @@ realtime:
   cpu_budget_window_s: 1.0
 
 processes:
-  plant: {executable: hil-plant, restart: never, cpu: 1}
+  plant: {executable: hil-plant, role: plant, restart: never, cpu: 1}
   ingest: {executable: hil-ingest, restart: on_failure, max_restarts: 3}
   force_controller: {executable: hil-force-controller, restart: on_failure, max_restarts: 3}
   valve_controller: {executable: hil-valve-controller, restart: on_failure, max_restarts: 3}

@@ -45,7 +45,7 @@ realtime:
 processes:
   # The unit first: it waits for CONTROL start from the bridge.
   daq: {executable: hil-daq-standin, args: [--listen, "127.0.0.1:6600", --host, "127.0.0.1:6601"], restart: never}
-  bridge: {executable: hil-bridge, args: [--listen, "127.0.0.1:6601", --daq, "127.0.0.1:6600"], restart: never}
+  bridge: {executable: hil-bridge, role: plant, args: [--listen, "127.0.0.1:6601", --daq, "127.0.0.1:6600"], restart: never}
   ingest: {executable: hil-ingest, restart: never}
   force_controller: {executable: hil-force-controller, restart: never}
   valve_controller: {executable: hil-valve-controller, restart: never}

@@ -44,8 +44,8 @@ realtime:
   deadline_periods: 5
 
 processes:
-  discovery_server: {executable: hil-discovery-server, restart: on_failure, max_restarts: 3}
-  plant: {executable: hil-plant, restart: never}
+  discovery_server: {executable: hil-discovery-server, role: auxiliary, restart: on_failure, max_restarts: 3}
+  plant: {executable: hil-plant, role: plant, restart: never}
   ingest: {executable: hil-ingest, restart: on_failure, max_restarts: 2}
   force_controller: {executable: hil-force-controller, restart: on_failure, max_restarts: 2}
   valve_controller: {executable: hil-valve-controller, restart: on_failure, max_restarts: 2}

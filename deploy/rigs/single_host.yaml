@@ -31,7 +31,7 @@ realtime:
   deadline_periods: 5
 
 processes:
-  plant: {executable: hil-plant, restart: never}
+  plant: {executable: hil-plant, role: plant, restart: never}
   ingest: {executable: hil-ingest, restart: on_failure, max_restarts: 2}
   force_controller: {executable: hil-force-controller, restart: on_failure, max_restarts: 2}
   valve_controller: {executable: hil-valve-controller, restart: on_failure, max_restarts: 2}

@@ -29,4 +29,5 @@ endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _hil_test_launch_deps)
 
 hil_add_gtest(NAME test_launch_verdict SOURCES test_verdict.cpp LIBS hil_launch_verdict LABELS "unit")
+hil_add_gtest(NAME test_launch_plan SOURCES test_plan.cpp LIBS hil_launch_plan LABELS "unit")
 hil_add_gtest(NAME test_daq_protocol SOURCES test_daq_protocol.cpp LIBS hil_daq_protocol LABELS "unit")

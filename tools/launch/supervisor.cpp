@@ -271,7 +271,7 @@ bool Supervisor::any_running() const noexcept {
 
 bool Supervisor::any_service_running() const noexcept {
   return std::any_of(children_.begin(), children_.end(),
-                     [](const Child& c) { return c.running() && c.spec.rig_service; });
+                     [](const Child& c) { return c.running() && rig::ends_on_its_own(c.spec.role); });
 }
 
 std::vector<pid_t> Supervisor::pids() const {

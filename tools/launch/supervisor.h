@@ -23,12 +23,11 @@ struct ChildSpec {
   std::vector<std::string> args;  ///< after argv[0]
   rig::RestartPolicy restart = rig::RestartPolicy::never;
   int max_restarts = 0;
-  bool rig_service = true;        ///< a rig process: the run ends when every one of them is done
-                                  ///< (false: auxiliary, e.g. a discovery server: stopped after them)
-  /// Outside the loop (hil-record, hil-monitor): no loop topic waits for it
-  /// once the run is going, so its failure degrades the run instead of
-  /// stopping it.
-  bool observer = false;
+  /// What it is to the run (rig_config.h): whether it ends on its own (the
+  /// run ends when every such process is done; the others are stopped after
+  /// them) and whether it is outside the loop (its failure degrades the run
+  /// instead of stopping it).
+  rig::ProcessRole role = rig::ProcessRole::loop;
 };
 
 /// How a child's last run ended.
@@ -86,7 +85,7 @@ class Supervisor {
   void kill_all();
 
   bool any_running() const noexcept;
-  /// A running child that is a rig service (not auxiliary).
+  /// A running child that ends on its own (not a monitor or auxiliary).
   bool any_service_running() const noexcept;
   std::vector<Child>& children() noexcept { return children_; }
   const std::vector<Child>& children() const noexcept { return children_; }

@@ -93,6 +93,18 @@ void read_processes(const config::Section& s, std::vector<ProcessConfig>& out) {
     if (!p.has("executable")) p.add_problem("executable", "<absent>", "every process needs an executable");
     pc.executable = p.get_string("executable", "");
     pc.args = read_string_list(p, "args", {});
+    const std::string role = p.get_choice("role", "loop", {"plant", "loop", "recorder", "monitor", "auxiliary"});
+    for (const auto r : {ProcessRole::plant, ProcessRole::loop, ProcessRole::recorder, ProcessRole::monitor,
+                         ProcessRole::auxiliary}) {
+      if (to_string(r) == role) pc.role = r;
+    }
+    if (pc.role == ProcessRole::plant) {
+      for (const auto& other : out) {
+        if (other.role == ProcessRole::plant) {
+          p.add_problem("role", role, "process '" + other.name + "' is the plant already (at most one role: plant)");
+        }
+      }
+    }
     const std::string restart = p.get_choice("restart", "never", {"never", "on_failure"});
     pc.restart = restart == "on_failure" ? RestartPolicy::on_failure : RestartPolicy::never;
     pc.max_restarts = p.get_int("max_restarts", pc.max_restarts);
@@ -196,6 +208,17 @@ config::Scenario read_scenario(const config::Section& top, const std::string& wh
 }  // namespace
 
 std::string_view to_string(RestartPolicy p) noexcept { return p == RestartPolicy::never ? "never" : "on_failure"; }
+
+std::string_view to_string(ProcessRole r) noexcept {
+  switch (r) {
+    case ProcessRole::plant: return "plant";
+    case ProcessRole::loop: return "loop";
+    case ProcessRole::recorder: return "recorder";
+    case ProcessRole::monitor: return "monitor";
+    case ProcessRole::auxiliary: return "auxiliary";
+  }
+  return "loop";
+}
 
 Problems TimingConfig::validate(const std::string& k) const {
   Problems p;

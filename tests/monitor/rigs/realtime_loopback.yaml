@@ -39,7 +39,7 @@ realtime:
   deadline_periods: 50
 
 processes:
-  plant: {executable: hil-plant, restart: never}
+  plant: {executable: hil-plant, role: plant, restart: never}
   ingest: {executable: hil-ingest, restart: never}
   force_controller: {executable: hil-force-controller, restart: never}
   valve_controller: {executable: hil-valve-controller, restart: never}

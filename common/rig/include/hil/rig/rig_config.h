@@ -46,7 +46,7 @@
 ///       mlockall: false           # lock all memory (no page faults in the cycle)
 ///       deadline_periods: 5       # real-time mode: QoS deadline of the data topics in periods
 ///     processes:                  # for hil launch
-///       plant: {executable: hil-plant, args: [], restart: never, max_restarts: 0, cpu: -1}
+///       plant: {executable: hil-plant, role: plant, args: [], restart: never, max_restarts: 0, cpu: -1}
 ///     record: {...}               # passed through to a recorder, not checked here
 ///
 /// `--set key=value` overrides apply to the rig file; `--set scenario.key=value`
@@ -136,10 +136,34 @@ struct RealtimeConfig {
 enum class RestartPolicy : std::uint8_t { never, on_failure };
 std::string_view to_string(RestartPolicy p) noexcept;
 
+/// What a process is to the run, declared in the rig file (`role:`), so that
+/// hil launch never guesses it from an executable's name:
+///   plant      the plant side (hil-plant, or hil-bridge before real
+///              hardware): its SHUTDOWN or exit 0 ends the run; at most one
+///   loop       (default) a process of the loop: ends on its own after the run,
+///              and its failure stops the rig
+///   recorder   outside the loop, ends on its own after the run (hil-record):
+///              its failure degrades the run instead of stopping it
+///   monitor    outside the loop, no end of its own (hil-monitor): stopped once
+///              the loop is done; its failure degrades the run
+///   auxiliary  serves the loop, no end of its own (a discovery server):
+///              stopped once the loop is done; its failure stops the rig
+enum class ProcessRole : std::uint8_t { plant, loop, recorder, monitor, auxiliary };
+std::string_view to_string(ProcessRole r) noexcept;
+/// Ends on its own once the run is over (else it is stopped with SIGTERM).
+constexpr bool ends_on_its_own(ProcessRole r) noexcept {
+  return r == ProcessRole::plant || r == ProcessRole::loop || r == ProcessRole::recorder;
+}
+/// Outside the loop: no loop topic waits for it once the run is going.
+constexpr bool outside_the_loop(ProcessRole r) noexcept {
+  return r == ProcessRole::recorder || r == ProcessRole::monitor;
+}
+
 /// One process of the rig, for hil launch.
 struct ProcessConfig {
   std::string name;        ///< the key under `processes:`
   std::string executable;  ///< as written: a name in the build's bin dir, or a path
+  ProcessRole role = ProcessRole::loop;
   std::vector<std::string> args;
   RestartPolicy restart = RestartPolicy::never;
   int max_restarts = 0;    ///< >= 0; with on_failure
