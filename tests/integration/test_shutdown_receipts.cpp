@@ -249,5 +249,63 @@ TEST(ReceiptTracker, EveryArrivalOrderOfFiveSamples) {
   EXPECT_EQ(permutations, 120);
 }
 
+// The observer's answering rule, against a model written out here: silent
+// until a process asks; then at once on every ask, and on a change of the
+// receipts only kMinInterval_ns after the last publication. Checked over
+// every sequence of 6 events (ask / grow / wait 4 ms / nothing).
+TEST(ReceiptAnswers, EverySequenceOfAsksGrowthAndTime) {
+  enum Event { ask, grow, wait, nothing };
+  constexpr int kEvents = 6;
+  int sequences = 0;
+  for (int code = 0; code < (1 << (2 * kEvents)); ++code) {
+    ReceiptAnswers answers;
+    FrameCounts receipts{};
+    std::int64_t now = 1'000'000'000;
+    bool model_wanted = false;
+    FrameCounts model_published{};
+    std::int64_t model_published_at = 0;
+    int receipt_calls_before_wanted = 0;
+    for (int k = 0; k < kEvents; ++k) {
+      const auto e = static_cast<Event>((code >> (2 * k)) & 3);
+      if (e == grow) ++receipts[0];
+      if (e == wait) now += 4'000'000;
+      const bool asked = e == ask;
+      model_wanted = model_wanted || asked;
+      const bool expect = asked || (model_wanted && now - model_published_at >= ReceiptAnswers::kMinInterval_ns &&
+                                    receipts != model_published);
+      const bool got = answers.due(asked, now, [&] {
+        if (!model_wanted) ++receipt_calls_before_wanted;
+        return receipts;
+      });
+      ASSERT_EQ(got, expect) << "sequence " << code << ", event " << k;
+      if (got) {
+        answers.published(receipts, now);
+        model_published = receipts;
+        model_published_at = now;
+      }
+    }
+    EXPECT_EQ(receipt_calls_before_wanted, 0) << "receipts are read only while processes are stopping";
+    ++sequences;
+  }
+  EXPECT_EQ(sequences, 4096);
+}
+
+// A growth 10 ms after the answer to an ask is answered, a growth 4 ms after is not (yet).
+TEST(ReceiptAnswers, GrowthIsAnsweredTenMillisecondsApartAtMost) {
+  ReceiptAnswers a;
+  FrameCounts r{};
+  const auto now_r = [&] { return r; };
+  EXPECT_FALSE(a.due(false, 0, now_r));
+  r[1] = 5;
+  EXPECT_FALSE(a.due(false, 50'000'000, now_r)) << "nobody stopping: growth is not news";
+  EXPECT_TRUE(a.due(true, 60'000'000, now_r));
+  a.published(r, 60'000'000);
+  r[1] = 6;
+  EXPECT_FALSE(a.due(false, 64'000'000, now_r));
+  EXPECT_TRUE(a.due(false, 70'000'000, now_r));
+  a.published(r, 70'000'000);
+  EXPECT_FALSE(a.due(false, 90'000'000, now_r)) << "unchanged";
+}
+
 }  // namespace
 }  // namespace hil::rig

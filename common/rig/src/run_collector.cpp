@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hil/rig/rig_identity.h"
+#include "hil/rig/stats.h"
 #include "hil/sim/simulator.h"
 #include "hil/transport/convert.h"
 
@@ -40,7 +41,6 @@ RunCollector::RunCollector(const RigConfig& rig, RowSink sink, Options options)
                         Topic::gains}) {
     receipts_.read(t);
   }
-  register_type_objects();
   participant_ = std::make_unique<transport::Participant>(rig_.participant(options_.name));
   const std::int32_t d = options_.reader_depth;
   frame_r_ = make_reader<Topic::sensor_frame>(*participant_, rig_, d);
@@ -113,10 +113,11 @@ void RunCollector::announce(hil_idl::ProcessState state, const char* detail) {
   s.detail(detail);
   s.cycle_count(counts_.rows);
   s.stamp().frame_seq(next_);
-  received_published_ = receipts();
-  put_counts(received_published_, s.received_frames());
+  const FrameCounts r = receipts();
+  put_counts(r, s.received_frames());
   status_w_->write(s);
   last_announce_ = std::chrono::steady_clock::now();
+  receipt_answers_.published(r, monotonic_ns());
   announced_ = true;
 }
 
@@ -279,12 +280,9 @@ std::size_t RunCollector::poll(std::chrono::nanoseconds timeout) {
     waiter_->wait(timeout);
     take_all();
   }
-  // Receipts for processes that are stopping: at once when one asks, then
-  // as they grow, 10 ms apart at most (shutdown_receipts.h).
-  receipts_wanted_ = receipts_wanted_ || receipt_asked_;
-  if (announced_ && (receipt_asked_ || (receipts_wanted_ && receipts() != received_published_ &&
-                                        std::chrono::steady_clock::now() - last_announce_ >=
-                                            std::chrono::milliseconds(10)))) {
+  // Receipts for processes that are stopping (ReceiptAnswers).
+  if (announced_ && receipt_answers_.due(receipt_asked_, monotonic_ns(),
+                                         [this] { return receipts(); })) {
     announce(hil_idl::PROCESS_RUNNING, "observer ready");
   }
   receipt_asked_ = false;

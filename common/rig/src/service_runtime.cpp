@@ -106,7 +106,6 @@ void ServiceRuntime::setup(const std::vector<std::string>& sets) {
   spdlog::info("rig '{}' ({}), scenario '{}', {} mode, domain {}, {} steps at {} Hz", rig_.name, rig_.source,
                rig_.scenario.name, to_string(rig_.mode), rig_.domain_id, rig_.step_count(),
                rig_.scenario.sim.rate_hz);
-  register_type_objects();
   participant_ = std::make_unique<transport::Participant>(rig_.participant(name_));
 
   auto status = std::make_unique<Holder<transport::Writer<hil_idl::RigStatus>>>(
@@ -312,13 +311,9 @@ void ServiceRuntime::housekeeping() {
   const std::int64_t now = monotonic_ns();
   const bool period = now >= next_status_ns_;
   if (receipts_) {
-    // An observer answers a stopping process at once, then every growth of
-    // its receipts (10 ms apart at most) while processes are stopping.
+    // An observer answers stopping processes (ReceiptAnswers).
     const bool asked = take_peer_statuses();
-    receipts_wanted_ = receipts_wanted_ || asked;
-    const bool grew = receipts_wanted_ && receipts_() != receipts_published_ &&
-                      now - receipts_published_ns_ >= 10'000'000;
-    if (asked || grew) detail_changed_ = true;  // publish_status() below
+    if (receipt_answers_.due(asked, now, receipts_)) detail_changed_ = true;  // publish_status() below
   } else if (period) {
     take_peer_statuses();
   }
@@ -379,9 +374,9 @@ void ServiceRuntime::publish_status() {
   status_.cpu_demotions(watchdog_ ? watchdog_->demotions() : 0);
   status_.detail(detail_);
   if (receipts_) {
-    receipts_published_ = receipts_();
-    receipts_published_ns_ = monotonic_ns();
-    put_counts(receipts_published_, status_.received_frames());
+    const FrameCounts receipts = receipts_();
+    receipt_answers_.published(receipts, monotonic_ns());
+    put_counts(receipts, status_.received_frames());
   }
   status_writer_->write(status_);
   published_state_ = eff;
@@ -459,21 +454,25 @@ void ServiceRuntime::broadcast_shutdown(const std::string& why) {
   for (const auto& p : rig_.timing.wait_for) {
     if (p != name_) peers.push_back(p);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  std::vector<std::string> missing = peers_.unacknowledged(peers, command_.command_seq());
+  const std::uint64_t seq = command_.command_seq();
+  if (!observe_peers_until(kShutdownBudget, [&] { return peers_.unacknowledged(peers, seq).empty(); })) {
+    std::string list;
+    for (const auto& m : peers_.unacknowledged(peers, seq)) list += (list.empty() ? "" : ", ") + m;
+    spdlog::warn("rig command shutdown not acknowledged within {} s by: {} (stopped or unreachable)",
+                 kShutdownBudget.count(), list);
+  }
+}
+
+bool ServiceRuntime::observe_peers_until(std::chrono::seconds budget, const std::function<bool()>& settled) {
+  const auto deadline = std::chrono::steady_clock::now() + budget;
   hil_idl::RigStatus s;
   transport::SampleMeta meta;
-  while (!missing.empty() && std::chrono::steady_clock::now() < deadline) {
-    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10))) {
+  while (!settled() && std::chrono::steady_clock::now() < deadline) {
+    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10)) && s.process().to_string() != name_) {
       peers_.observe(s);
-      missing = peers_.unacknowledged(peers, command_.command_seq());
     }
   }
-  if (!missing.empty()) {
-    std::string list;
-    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    spdlog::warn("rig command shutdown not acknowledged within 2 s by: {} (stopped or unreachable)", list);
-  }
+  return settled();
 }
 
 void ServiceRuntime::stop_and_drain() {
@@ -515,22 +514,12 @@ void ServiceRuntime::stop_and_drain() {
 }
 
 void ServiceRuntime::wait_for_receipts(const FrameCounts& sent) {
-  constexpr auto kBudget = std::chrono::seconds(2);
-  const auto deadline = std::chrono::steady_clock::now() + kBudget;
   take_peer_statuses();
-  std::vector<PeerTable::Missing> missing = peers_.missing_receipts(sent);
-  hil_idl::RigStatus s;
-  transport::SampleMeta meta;
-  while (!missing.empty() && std::chrono::steady_clock::now() < deadline) {
-    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10))) {
-      if (s.process().to_string() != name_) peers_.observe(s);
-      missing = peers_.missing_receipts(sent);
-    }
-  }
-  for (const auto& m : missing) {
+  (void)observe_peers_until(kShutdownBudget, [&] { return peers_.missing_receipts(sent).empty(); });
+  for (const auto& m : peers_.missing_receipts(sent)) {
     spdlog::warn("observer '{}' has {} of {} frames of {} after the {} s shutdown budget (it died or stalls; "
                  "it may miss the last samples)",
-                 m.observer, m.received, m.sent, topic_name(m.topic), kBudget.count());
+                 m.observer, m.received, m.sent, topic_name(m.topic), kShutdownBudget.count());
   }
 }
 

@@ -191,9 +191,8 @@ class RunCollector {
   std::chrono::steady_clock::time_point last_announce_{};
   /// Receipts (shutdown_receipts.h) of the topics a row is made of.
   ReceiptTracker receipts_;
-  FrameCounts received_published_{};
   bool receipt_asked_ = false;   ///< a stopping process asked: answer at the next poll
-  bool receipts_wanted_ = false; ///< processes are stopping: answer growth too
+  ReceiptAnswers receipt_answers_;
   CollectorCounts counts_;
 };
 

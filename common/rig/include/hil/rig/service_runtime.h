@@ -41,6 +41,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -217,8 +218,14 @@ class ServiceRuntime {
   /// Before exit: RigStatus STOPPED with sent_frames, then the writers stay
   /// until every observer's receipt covers them, within a 2 s budget.
   void stop_and_drain();
-  /// Until every observer's receipt covers `sent` (2 s at most).
+  /// Until every observer's receipt covers `sent` (kShutdownBudget at most).
   void wait_for_receipts(const FrameCounts& sent);
+  /// Takes the peers' RigStatus into peers_ until `settled()` or `budget`
+  /// has passed (the shutdown's acknowledgements and receipts). @return settled()
+  bool observe_peers_until(std::chrono::seconds budget, const std::function<bool()>& settled);
+  /// What a stopping process waits for its peers, each wait: the SHUTDOWN's
+  /// acknowledgements, the observers' receipts (the launcher's grace is 5 s).
+  static constexpr std::chrono::seconds kShutdownBudget{2};
 
   Role role_;
   std::string summary_;
@@ -259,9 +266,7 @@ class ServiceRuntime {
   std::uint64_t demotions_seen_ = 0;
   PeerTable peers_{0};
   std::function<FrameCounts()> receipts_;  // observers only
-  bool receipts_wanted_ = false;           // a process is stopping: answer growth too
-  FrameCounts receipts_published_{};
-  std::int64_t receipts_published_ns_ = 0;
+  ReceiptAnswers receipt_answers_;
 };
 
 }  // namespace hil::rig

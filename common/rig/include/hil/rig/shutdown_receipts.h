@@ -80,6 +80,35 @@ class ReceiptTracker {
   std::array<PerTopic, kTopicCount> topics_{};
 };
 
+/// When an observer publishes its receipts (its RigStatus' received_frames):
+/// at once when a stopping process asks, then at each growth while processes
+/// are stopping, kMinInterval_ns apart at most, so that a stopping writer
+/// learns of a repaired tail without a status per sample. The rule of every
+/// observer (hil record through ServiceRuntime, the launcher's RunCollector).
+class ReceiptAnswers {
+ public:
+  static constexpr std::int64_t kMinInterval_ns = 10'000'000;
+
+  /// Whether to publish now. `asked`: a stopping process asked since the
+  /// last call; `receipts_now()`: the current receipts (called only when
+  /// processes are stopping).
+  template <class ReceiptsNow>
+  bool due(bool asked, std::int64_t now_ns, ReceiptsNow&& receipts_now) {
+    wanted_ = wanted_ || asked;
+    return asked || (wanted_ && now_ns - published_ns_ >= kMinInterval_ns && receipts_now() != published_);
+  }
+  /// The receipts just published, and when.
+  void published(const FrameCounts& receipts, std::int64_t now_ns) noexcept {
+    published_ = receipts;
+    published_ns_ = now_ns;
+  }
+
+ private:
+  bool wanted_ = false;  ///< a process is stopping: answer growth too
+  FrameCounts published_{};
+  std::int64_t published_ns_ = 0;
+};
+
 class PeerTable {
  public:
   /// @param own_rig_id  this process's launch (rig_identity.h); 0: started by hand
