@@ -154,7 +154,6 @@ int main(int argc, char** argv) {
 
   try {
     hil::transport::set_intraprocess_delivery(false);
-    hil::monitor::prepare_type_discovery();
     const fs::path dir = fs::temp_directory_path() / ("hil_bench_monitor_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const double duration = 30.0 + 2.0 * cycles * (phase_s + settle_s);

@@ -14,7 +14,6 @@ add_library(hil_rig
   src/controller_shell.cpp
   src/run_collector.cpp
   src/fault_injection.cpp
-  src/type_objects.cpp
   src/rig_identity.cpp
   src/shutdown_receipts.cpp
   src/cpu_watchdog.cpp)

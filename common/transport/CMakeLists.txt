@@ -2,7 +2,10 @@
 # typed writer/reader, QoS from YAML, listeners and counters, conversions
 # between hil/core/signals.h and the IDL types, the embedded IDL texts.
 add_library(hil_transport
+  src/cdr.cpp
   src/convert.cpp
+  src/discovery.cpp
+  src/discovery_server.cpp
   src/endpoint.cpp
   src/idl_text.cpp
   src/participant.cpp

@@ -20,7 +20,6 @@ namespace hil::rig::test {
 class RigProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    register_type_objects();  // before any participant of this process (see topic_types.h)
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = test_dir(std::string(info->test_suite_name()) + "_" + info->name());
     children_ = std::make_unique<Children>(dir_);

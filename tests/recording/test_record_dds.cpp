@@ -174,7 +174,7 @@ TEST(RecordDds, PauseResumeStopStart) {
     std::uint64_t k = 0;
     auto publish = [&](int n) {
       for (int i = 0; i < n; ++i) ASSERT_TRUE(w.write(plant_state(k++)));
-      ASSERT_TRUE(w.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) == ReturnCode_t::RETCODE_OK);
+      ASSERT_TRUE(w.core().wait_for_acknowledgments(std::chrono::seconds(5)));
     };
     publish(5);
     EXPECT_TRUE(rec.drain(100ms, 5s));

@@ -30,7 +30,6 @@ struct RigRun {
 /// Runs the rig on `domain` for `duration_s`, recorded by hil-record (and the
 /// in-test RunCollector when `collect`).
 RigRun record_rig(const fs::path& dir, std::uint32_t domain, double duration_s, bool collect) {
-  register_type_objects();  // Fast DDS 2.9.1 type-discovery crash (types.h)
   RigRun run;
   const int observers = collect ? 2 : 1;
   run.rig_file = write_rig(dir, domain, "  observers: " + std::to_string(observers) + "\n");

@@ -75,7 +75,6 @@ inline fs::path write_rig(const fs::path& dir, std::uint32_t domain, const std::
 }
 
 inline transport::ParticipantConfig loopback(std::uint32_t domain, const std::string& name) {
-  register_type_objects();  // Fast DDS 2.9.1 type-discovery crash (types.h)
   transport::ParticipantConfig c;
   c.domain_id = domain;
   c.name = name;

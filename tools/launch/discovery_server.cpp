@@ -9,10 +9,8 @@
 // Why not Debian's fast-discovery-server: it knows none of the rig's types,
 // and Fast DDS 2.9.1 crashes (SIGSEGV in TypeObjectFactory) building the
 // DynamicType of a discovered type whose TypeObject holds a sequence of a
-// struct (hil_idl::Health). This server registers every rig type first
-// (types.h), then runs a plain SERVER participant (UDPv4 only, the GUID
-// prefix clients expect for its id) until SIGINT/SIGTERM. Raw Fast DDS:
-// hil::transport has no server role.
+// struct (hil_idl::Health). This one is hil::transport::DiscoveryServer
+// (every rig type registered first), until SIGINT/SIGTERM.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -21,16 +19,9 @@
 #include <memory>
 #include <thread>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-
 #include "hil/app/app.h"
 #include "hil/rig/rig_config.h"
-#include "types.h"
+#include "hil/transport/discovery_server.h"
 
 int main(int argc, char** argv) {
   CLI::App cli{
@@ -52,9 +43,7 @@ int main(int argc, char** argv) {
   cli.add_option("--listen", listen, "ip:port to listen on (default: transport.discovery_servers[id])");
   CLI11_PARSE(cli, argc, argv);
 
-  namespace dds = eprosima::fastdds::dds;
-  namespace rtps = eprosima::fastrtps::rtps;
-  dds::DomainParticipant* participant = nullptr;
+  std::unique_ptr<hil::transport::DiscoveryServer> server;
   try {
     hil::app::setup_logging(name, log_level);
     hil::app::install_stop_handlers();
@@ -68,32 +57,7 @@ int main(int argc, char** argv) {
       }
       listen = servers[static_cast<std::size_t>(id)];
     }
-    const auto colon = listen.rfind(':');
-    if (colon == std::string::npos) throw std::invalid_argument("--listen " + listen + ": expected ip:port");
-    const std::string ip = listen.substr(0, colon);
-    const int port = std::stoi(listen.substr(colon + 1));
-    if (!rtps::IPLocator::isIPv4(ip) || port <= 0 || port > 65535) {
-      throw std::invalid_argument("server address " + listen + ": expected IPv4:port");
-    }
-
-    hil::launch::register_types_now();
-    dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
-    pq.name("hil_discovery_server_" + std::to_string(id));
-    auto& disc = pq.wire_protocol().builtin.discovery_config;
-    disc.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
-    if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(id, pq.wire_protocol().prefix)) {
-      throw std::runtime_error("no default GUID prefix for server id " + std::to_string(id));
-    }
-    rtps::Locator_t loc;
-    loc.kind = LOCATOR_KIND_UDPv4;
-    rtps::IPLocator::setIPv4(loc, ip);
-    loc.port = static_cast<std::uint32_t>(port);
-    pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loc);
-    pq.transport().use_builtin_transports = false;
-    pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<dds::DomainId_t>(rig.domain_id), pq);
-    if (participant == nullptr) throw std::runtime_error("cannot create the server participant on " + listen);
+    server = std::make_unique<hil::transport::DiscoveryServer>(rig.domain_id, id, listen);
     spdlog::info("discovery server {} listening on {} (UDPv4), rig '{}', domain {}", id, listen, rig.name,
                  rig.domain_id);
   } catch (const std::exception& e) {
@@ -101,7 +65,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   while (!hil::app::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  server.reset();
   spdlog::info("stopped");
   return 0;
 }

@@ -30,7 +30,6 @@ LatencyStats latency_stats(std::vector<std::int64_t> ns, std::int64_t period_ns)
 
 RigObserver::RigObserver(const rig::RigConfig& rig, Options options)
     : rig_(rig), options_(std::move(options)), expected_(rig.step_count()) {
-  register_types_now();
   transport::Participant* p = nullptr;
   if (options_.collect) {
     recorder_ = std::make_unique<rig::RunRecorder>(rig_.scenario, options_.csv_path);

@@ -25,7 +25,6 @@
 #include <vector>
 
 #include "hil/rig/rig.h"
-#include "types.h"
 
 namespace hil::launch {
 

@@ -116,7 +116,6 @@ int main(int argc, char** argv) {
   try {
     hil::app::setup_logging("replay", log_level);
     hil::app::install_stop_handlers();
-    rec::register_type_objects();  // before any participant: Fast DDS 2.9.1 type-discovery crash
     session = std::make_unique<rec::SessionReader>(file);
     tr::ParticipantConfig pc;
     if (!rig_path.empty()) {

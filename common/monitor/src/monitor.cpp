@@ -2,14 +2,6 @@
 
 #include "hil/rig/inputs.h"
 
-#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -24,52 +16,24 @@
 #include <thread>
 #include <vector>
 
-#include <hil_idl/ForceDemandTypeObject.h>
-#include <hil_idl/FrameStampTypeObject.h>
-#include <hil_idl/GainsTypeObject.h>
-#include <hil_idl/HealthTypeObject.h>
-#include <hil_idl/PlantStateTypeObject.h>
-#include <hil_idl/ProcessStateTypeObject.h>
-#include <hil_idl/PlantTruthTypeObject.h>
-#include <hil_idl/RigCommandTypeObject.h>
-#include <hil_idl/RigStatusTypeObject.h>
-#include <hil_idl/RoadSampleTypeObject.h>
-#include <hil_idl/SensorFrameTypeObject.h>
-#include <hil_idl/ValveCommandTypeObject.h>
-
 #include "hil/monitor/histogram.h"
 #include "hil/monitor/thresholds.h"
 #include "hil/rig/stats.h"
 #include "hil/rig/topic_types.h"
+#include "hil/transport/discovery.h"
+#include "hil/transport/participant.h"
 #include "hil/transport/reader.h"
 #include "hil/transport/types.h"
 
 namespace hil::monitor {
 
-namespace dds = eprosima::fastdds::dds;
-namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
 
-using Guid = std::array<std::uint8_t, 16>;
-using Prefix = std::array<std::uint8_t, 12>;
+using Guid = transport::Guid;
+using Prefix = transport::GuidPrefix;
+using transport::prefix_of;
 
-Guid to_guid(const rtps::GUID_t& g) {
-  Guid out{};
-  std::memcpy(out.data(), g.guidPrefix.value, 12);
-  std::memcpy(out.data() + 12, g.entityId.value, 4);
-  return out;
-}
-Prefix prefix_of(const Guid& g) {
-  Prefix p{};
-  std::memcpy(p.data(), g.data(), 12);
-  return p;
-}
-Prefix to_prefix(const rtps::GuidPrefix_t& g) {
-  Prefix p{};
-  std::memcpy(p.data(), g.value, 12);
-  return p;
-}
 std::string hex(const std::uint8_t* d, std::size_t n) {
   static const char* digits = "0123456789abcdef";
   std::string s;
@@ -79,11 +43,6 @@ std::string hex(const std::uint8_t* d, std::size_t n) {
     s += digits[d[i] & 15];
   }
   return s;
-}
-
-std::optional<double> seconds_of(const eprosima::fastrtps::Duration_t& d) {
-  if (d == eprosima::fastrtps::c_TimeInfinite) return std::nullopt;
-  return static_cast<double>(d.seconds) + static_cast<double>(d.nanosec) * 1e-9;
 }
 
 Json opt_json(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
@@ -121,14 +80,14 @@ const char* state_text(hil_idl::ProcessState s) {
 
 struct ReaderBase {
   virtual ~ReaderBase() = default;
-  virtual dds::DataReader* native() const = 0;
+  virtual std::optional<transport::LivelinessStatus> liveliness() const = 0;
   virtual transport::ReaderCounters counters() const = 0;
 };
 template <class T>
 struct TypedReader final : ReaderBase {
   template <class... A>
   explicit TypedReader(A&&... a) : r(std::forward<A>(a)...) {}
-  dds::DataReader* native() const override { return r.native(); }
+  std::optional<transport::LivelinessStatus> liveliness() const override { return r.liveliness(); }
   transport::ReaderCounters counters() const override { return r.counters(); }
   transport::Reader<T> r;
 };
@@ -204,14 +163,13 @@ constexpr std::size_t kJoinSlots = 2048;
 
 // ============================================================== Impl ==
 
-struct Monitor::Impl : public dds::DomainParticipantListener {
+struct Monitor::Impl : public transport::DiscoveryObserver {
   explicit Impl(const MonitorOptions& o);
   ~Impl() override;
 
   // --- discovery (DDS threads) -------------------------------------------
-  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override;
-  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override;
-  void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override;
+  void on_participant(const transport::ParticipantEvent& e) override;
+  void on_endpoint(const transport::EndpointEvent& e) override;
 
   template <rig::Topic t>
   void add_reader();
@@ -280,27 +238,6 @@ struct Monitor::Impl : public dds::DomainParticipantListener {
   std::thread sampler;
 };
 
-void prepare_type_discovery() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    // Each registers its dependencies first (FrameStamp, ProcessState, the
-    // bounded-string typedefs, TopicCount ...), in the order the generated
-    // code needs them.
-    registerFrameStampTypes();
-    registerProcessStateTypes();
-    registerSensorFrameTypes();
-    registerPlantStateTypes();
-    registerPlantTruthTypes();
-    registerRoadSampleTypes();
-    registerForceDemandTypes();
-    registerValveCommandTypes();
-    registerGainsTypes();
-    registerRigCommandTypes();
-    registerRigStatusTypes();
-    registerHealthTypes();
-  });
-}
-
 transport::ParticipantConfig monitor_participant(const MonitorOptions& o) {
   transport::ParticipantConfig c = o.rig ? o.rig->participant(o.name) : o.participant;
   c.name = o.name;
@@ -316,30 +253,10 @@ Monitor::Impl::Impl(const MonitorOptions& o) : opt(o) {
     ts.topic = ti.topic;
   }
 
-  // The participant is created disabled, its readers are created (every
-  // type registered), then it gets the discovery listener and is enabled:
-  //  - no remote participant can be discovered before the listener is in place;
-  //  - Fast DDS 2.9.1 builds a DynamicType for every discovered writer that
-  //    carries a TypeObject (the rig's types are generated with -typeobject)
-  //    on its discovery thread, in the process-wide TypeObjectFactory, which
-  //    is not thread-safe: registering a type concurrently segfaults. So no
-  //    type is registered after enable().
-  // hil::transport creates enabled participants; the factory's autoenable
-  // flag is process-wide, so it is restored at once.
-  prepare_type_discovery();
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipantFactoryQos saved;
-  factory->get_qos(saved);
-  dds::DomainParticipantFactoryQos disabled = saved;
-  disabled.entity_factory().autoenable_created_entities = false;
-  factory->set_qos(disabled);
-  try {
-    participant = std::make_unique<transport::Participant>(monitor_participant(o));
-  } catch (...) {
-    factory->set_qos(saved);
-    throw;
-  }
-  factory->set_qos(saved);
+  // The participant starts disabled, its readers are created, then it is
+  // enabled with this as its discovery observer: no remote participant is
+  // discovered before the observer is in place (hil/transport/participant.h).
+  participant = std::make_unique<transport::Participant>(monitor_participant(o), transport::StartMode::disabled);
 
   add_reader<rig::Topic::sensor_frame>();
   if (o.all_topics) {
@@ -354,14 +271,11 @@ Monitor::Impl::Impl(const MonitorOptions& o) : opt(o) {
   add_reader<rig::Topic::rig_status>();
   add_reader<rig::Topic::health>();
 
-  participant->native()->set_listener(this, dds::StatusMask::none());
-  if (participant->native()->enable() != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("hil monitor: cannot enable the participant");
-  }
   {
     std::lock_guard<std::mutex> l(mu);
-    own_prefix = to_prefix(participant->native()->guid().guidPrefix);
+    own_prefix = participant->prefix();
   }
+  participant->enable(this);
   sampler = std::thread([this] { sampler_loop(); });
 }
 
@@ -375,7 +289,7 @@ Monitor::Impl::~Impl() {
   // Readers first (their callbacks use this object), then the listener off,
   // then the participant.
   for (auto& t : topics) t.reader.reset();
-  if (participant) participant->native()->set_listener(nullptr);
+  if (participant) participant->stop_discovery_reports();
   participant.reset();
 }
 
@@ -530,96 +444,57 @@ void Monitor::Impl::add_point(const char* name, double t, double v, bool always)
 
 // ----------------------------------------------------------- discovery --
 
-void Monitor::Impl::on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) {
-  const Prefix p = to_prefix(info.info.m_guid.guidPrefix);
+void Monitor::Impl::on_participant(const transport::ParticipantEvent& e) {
+  using Kind = transport::ParticipantEvent::Kind;
   std::lock_guard<std::mutex> l(mu);
-  if (p == own_prefix) return;
-  auto& pi = participants[p];
+  if (e.prefix == own_prefix) return;
+  auto& pi = participants[e.prefix];
   const std::int64_t now = rig::realtime_ns();
-  switch (info.status) {
-    case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
-    case rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT: {
-      pi.name = info.info.m_participantName.to_string();
+  switch (e.kind) {
+    case Kind::discovered:
+    case Kind::changed:
+      pi.name = e.name;
       if (pi.seen_ns == 0) pi.seen_ns = now;
       pi.status = "alive";
-      for (const auto& prop : info.info.m_properties) {
-        if (prop.first() == "fastdds.physical_data.host") pi.host = prop.second();
-        if (prop.first() == "fastdds.physical_data.process") {
-          try {
-            pi.pid = std::stoll(prop.second());
-          } catch (...) {
-          }
-        }
-      }
-      if (pi.host.empty()) {
-        for (const auto& loc : info.info.default_locators.unicast) {
-          if (loc.kind == LOCATOR_KIND_UDPv4) {
-            pi.host = rtps::IPLocator::toIPv4string(loc);
-            break;
-          }
-        }
-      }
-      if (pi.host.empty()) pi.host = "(shm)";
+      pi.host = e.host;
+      if (e.pid) pi.pid = *e.pid;
       break;
-    }
-    case rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
+    case Kind::removed:
       pi.status = "removed";
       pi.gone_ns = now;
       break;
-    case rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT:
+    case Kind::dropped:
       pi.status = "dropped";
       pi.gone_ns = now;
-      break;
-    default:
       break;
   }
   if (pi.status != "alive") {
     // Its endpoints go (a writer lost before keeps its count, not its row).
-    for (auto& [g, e] : endpoints) {
-      if (prefix_of(g) == p) {
-        e.removed = true;
-        e.lost = false;
+    for (auto& [g, ep] : endpoints) {
+      if (prefix_of(g) == e.prefix) {
+        ep.removed = true;
+        ep.lost = false;
       }
     }
   }
 }
 
-void Monitor::Impl::on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
-  const Guid g = to_guid(info.info.guid());
+void Monitor::Impl::on_endpoint(const transport::EndpointEvent& ev) {
   std::lock_guard<std::mutex> l(mu);
-  if (prefix_of(g) == own_prefix) return;
-  auto& e = endpoints[g];
-  e.guid = g;
-  e.writer = true;
-  if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+  if (prefix_of(ev.guid) == own_prefix) return;
+  auto& e = endpoints[ev.guid];
+  e.guid = ev.guid;
+  e.writer = ev.writer;
+  if (ev.removed) {
     e.removed = true;
     return;
   }
   e.removed = false;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.deadline_s = seconds_of(info.info.m_qos.m_deadline.period);
-  e.lease_s = seconds_of(info.info.m_qos.m_liveliness.lease_duration);
-  e.reliability = info.info.m_qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort";
-}
-
-void Monitor::Impl::on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) {
-  const Guid g = to_guid(info.info.guid());
-  std::lock_guard<std::mutex> l(mu);
-  if (prefix_of(g) == own_prefix) return;
-  auto& e = endpoints[g];
-  e.guid = g;
-  e.writer = false;
-  if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
-    e.removed = true;
-    return;
-  }
-  e.removed = false;
-  e.topic = info.info.topicName().to_string();
-  e.type = info.info.typeName().to_string();
-  e.deadline_s = seconds_of(info.info.m_qos.m_deadline.period);
-  e.lease_s = seconds_of(info.info.m_qos.m_liveliness.lease_duration);
-  e.reliability = info.info.m_qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort";
+  e.topic = ev.topic;
+  e.type = ev.type;
+  e.deadline_s = ev.deadline_s;
+  e.lease_s = ev.lease_s;
+  e.reliability = ev.reliable ? "reliable" : "best_effort";
 }
 
 // ----------------------------------------------------------- liveliness --
@@ -629,14 +504,11 @@ void Monitor::Impl::sample_liveliness() {
   for (std::size_t i = 0; i < topics.size(); ++i) {
     auto& ts = topics[i];
     if (!ts.reader) continue;
-    dds::LivelinessChangedStatus st;
-    if (ts.reader->native()->get_liveliness_changed_status(st) != ReturnCode_t::RETCODE_OK) continue;
+    const auto live = ts.reader->liveliness();
+    if (!live) continue;
+    const transport::LivelinessStatus& st = *live;
     std::lock_guard<std::mutex> l(mu);
-    const Guid handle_guid = [&] {
-      rtps::GUID_t g;
-      rtps::iHandle2GUID(g, st.last_publication_handle);
-      return to_guid(g);
-    }();
+    const Guid handle_guid = st.last_writer;
     auto find_writer = [&]() -> EndpointInfo* {
       if (auto it = endpoints.find(handle_guid); it != endpoints.end() && it->second.writer) return &it->second;
       // One live writer of this topic: it is the one.

@@ -243,7 +243,6 @@ nlohmann::json CompareReport::json() const {
 CompareReport run_compare(transport::Participant& participant, const SessionReader& session,
                           const rig::RigConfig* rig, const CompareOptions& options) {
   using rig::Topic;
-  register_type_objects();
   const auto t_start = Clock::now();
   CompareReport report;
   std::vector<std::string> inputs = options.inputs, outputs = options.outputs;
@@ -373,7 +372,7 @@ CompareReport run_compare(transport::Participant& participant, const SessionRead
       c.target(target);
       c.argument("compare finished");
       command.write(c);
-      (void)command.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+      (void)command.core().wait_for_acknowledgments(std::chrono::seconds(2));
     }
     report.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
     return report;

@@ -57,7 +57,6 @@ Recorder::Recorder(transport::Participant& participant, std::vector<RecordTopic>
       options_(std::move(options)),
       state_of_(std::make_unique<TopicState[]>(topics_.size())),
       queue_(options_.queue_capacity) {
-  register_type_objects();
   if (topics_.empty()) throw std::invalid_argument("recorder: no topics to record");
   if (topics_.size() > 0xFFFF) throw std::invalid_argument("recorder: too many topics");
   if (options_.flush_period.count() <= 0) throw std::invalid_argument("recorder: flush period must be > 0");

@@ -132,7 +132,6 @@ std::int64_t percentile(std::vector<std::int64_t>& v, double p) {
 
 Replayer::Replayer(transport::Participant& participant, const SessionReader& session, ReplayOptions options)
     : participant_(participant), session_(session), options_(std::move(options)) {
-  register_type_objects();
   if (!(options_.rate > 0.0)) throw std::invalid_argument("replay rate must be > 0");
   if (options_.loops < 0) throw std::invalid_argument("replay loops must be >= 0 (0: until stopped)");
   std::vector<const TopicRecord*> chosen;

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "hil/recording/cdr.h"
 #include "hil/transport/idl_text.h"
@@ -235,8 +234,7 @@ class TypedRecordingReader final : public RecordingReader {
 
   TypedRecordingReader(transport::Participant& p, const std::string& topic, const transport::QosConfig& qos,
                        SampleSink& sink, std::uint16_t index)
-      : sink_(sink), index_(index), payload_(type_.m_typeSize) {
-    std::memset(payload_.data, 0, payload_.max_size);
+      : sink_(sink), index_(index), encoder_(type_.m_typeSize) {
     reader_ = std::make_unique<transport::Reader<T>>(
         p, topic, qos, [this](const T& sample, const transport::SampleMeta& meta) { on_data(sample, meta); });
   }
@@ -252,27 +250,15 @@ class TypedRecordingReader final : public RecordingReader {
  private:
   // DDS listener thread; calls for one reader do not overlap.
   void on_data(const T& sample, const transport::SampleMeta& meta) noexcept {
-    // Zero what the previous sample wrote, so alignment padding (which
-    // Fast CDR skips without writing) is deterministic.
-    std::memset(payload_.data, 0, last_length_);
-    payload_.length = 0;
-    payload_.pos = 0;
-    bool ok = false;
-    try {
-      ok = type_.serialize(const_cast<T*>(&sample), &payload_);
-    } catch (...) {
-      ok = false;
-    }
-    if (!ok) return;  // cannot happen for a sample DDS just deserialised with the same type
-    last_length_ = payload_.length;
-    sink_.on_sample(index_, meta, frame_of(sample), std::span<const std::uint8_t>(payload_.data, payload_.length));
+    const auto bytes = encoder_.encode(type_, &sample);
+    if (bytes.empty()) return;  // cannot happen for a sample DDS just deserialised with the same type
+    sink_.on_sample(index_, meta, frame_of(sample), bytes);
   }
 
   SampleSink& sink_;
   std::uint16_t index_;
   PubSub type_;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload_;
-  std::uint32_t last_length_ = 0;
+  transport::CdrEncoder encoder_;
   std::unique_ptr<transport::Reader<T>> reader_;  // last: its listener uses the members above
 };
 
@@ -293,10 +279,7 @@ class TypedReplayWriter final : public ReplayWriter {
   transport::WriterCounters counters() const noexcept override { return writer_.counters(); }
   const std::string& topic_name() const noexcept override { return writer_.topic_name(); }
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
-    const auto secs = static_cast<std::int32_t>(timeout.count() / 1'000'000'000);
-    const auto nsecs = static_cast<std::uint32_t>(timeout.count() % 1'000'000'000);
-    return writer_.native()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(secs, nsecs)) ==
-           ReturnCode_t::RETCODE_OK;
+    return writer_.core().wait_for_acknowledgments(timeout);
   }
 
  private:
@@ -580,26 +563,6 @@ std::string Field::csv() const {
 
 std::string_view TypeOps::idl() const noexcept { return transport::idl_text_for(type_name); }
 std::string_view TypeOps::resolved_idl() const noexcept { return transport::resolved_idl_text_for(type_name); }
-
-void register_type_objects() {
-  static const bool done = [] {
-    // The generated constructors call register<Type>Types().
-    const hil_idl::SensorFrame a;
-    const hil_idl::PlantTruth b;
-    const hil_idl::RoadSample c;
-    const hil_idl::PlantState d;
-    const hil_idl::ForceDemand e;
-    const hil_idl::ValveCommand f;
-    const hil_idl::Gains g;
-    const hil_idl::RigCommand h;
-    const hil_idl::RigStatus i;
-    const hil_idl::Health j;
-    const hil_idl::FrameStamp k;
-    const hil_idl::TopicCount l;
-    return true;
-  }();
-  (void)done;
-}
 
 std::span<const TypeOps* const> known_types() noexcept { return pointers(); }
 

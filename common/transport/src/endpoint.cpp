@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -467,6 +469,19 @@ std::int32_t ReaderCore::matched_writers() const noexcept { return listener_->ma
 
 bool ReaderCore::wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const {
   return listener_->match_.wait_for(count, timeout);
+}
+
+std::optional<LivelinessStatus> ReaderCore::liveliness() const {
+  eprosima::fastdds::dds::LivelinessChangedStatus st;
+  if (reader_->get_liveliness_changed_status(st) != ReturnCode_t::RETCODE_OK) return std::nullopt;
+  LivelinessStatus out;
+  out.alive_count = st.alive_count;
+  out.not_alive_count = st.not_alive_count;
+  eprosima::fastrtps::rtps::GUID_t g;
+  eprosima::fastrtps::rtps::iHandle2GUID(g, st.last_publication_handle);
+  std::memcpy(out.last_writer.data(), g.guidPrefix.value, 12);
+  std::memcpy(out.last_writer.data() + 12, g.entityId.value, 4);
+  return out;
 }
 
 }  // namespace hil::transport::detail

@@ -1,16 +1,19 @@
 #include "hil/transport/participant.h"
+#include "hil/transport/types.h"
 
 #include <arpa/inet.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -23,6 +26,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
+#include "discovery_listener.h"
 #include "yaml_util.h"
 
 namespace hil::transport {
@@ -281,9 +285,10 @@ ParticipantConfig ParticipantConfig::from_yaml_string(const std::string& yaml, c
 
 namespace detail {
 
-ParticipantCore::ParticipantCore(const ParticipantConfig& c)
+ParticipantCore::ParticipantCore(const ParticipantConfig& c, StartMode start)
     : name_(c.name), domain_id_(c.domain_id), data_sharing_allowed_(c.transport != TransportKind::udp) {
   throw_if_any(c.validate(), "participant '" + c.name + "'");
+  register_rig_type_objects();  // before discovery can start (types.h)
   factory_ = dds::DomainParticipantFactory::get_shared_instance();
   if (!factory_) fail(c, "no DomainParticipantFactory");
 
@@ -301,7 +306,19 @@ ParticipantCore::ParticipantCore(const ParticipantConfig& c)
     qos.properties().properties().emplace_back(key, value);
   }
 
-  participant_ = factory_->create_participant(c.domain_id, qos, nullptr, dds::StatusMask::none());
+  if (start == StartMode::disabled) {
+    // The factory's autoenable flag is process-wide: off for this one
+    // participant only (its publisher, subscriber and endpoints follow it).
+    dds::DomainParticipantFactoryQos saved;
+    factory_->get_qos(saved);
+    dds::DomainParticipantFactoryQos off = saved;
+    off.entity_factory().autoenable_created_entities = false;
+    factory_->set_qos(off);
+    participant_ = factory_->create_participant(c.domain_id, qos, nullptr, dds::StatusMask::none());
+    factory_->set_qos(saved);
+  } else {
+    participant_ = factory_->create_participant(c.domain_id, qos, nullptr, dds::StatusMask::none());
+  }
   if (participant_ == nullptr) {
     fail(c, "DomainParticipantFactory::create_participant failed (transport '" +
                 std::string(to_string(c.transport.value_or(TransportKind::builtin))) +
@@ -325,6 +342,7 @@ ParticipantCore::~ParticipantCore() { destroy(); }
 
 void ParticipantCore::destroy() noexcept {
   if (participant_ == nullptr) return;
+  stop_discovery_reports();
   // Endpoints are gone (they own a reference to this core); what remains is
   // the publisher, the subscriber and the topics.
   if (participant_->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
@@ -376,8 +394,15 @@ void set_intraprocess_delivery(bool enabled) {
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(att);
 }
 
-Participant::Participant(const ParticipantConfig& config)
-    : core_(std::make_shared<detail::ParticipantCore>(config)) {}
+Participant::Participant(const ParticipantConfig& config, StartMode start)
+    : core_(std::make_shared<detail::ParticipantCore>(config, start)) {}
+
+GuidPrefix Participant::prefix() const noexcept {
+  GuidPrefix p{};
+  const rtps::GuidPrefix_t& g = core_->participant()->guid().guidPrefix;
+  std::memcpy(p.data(), g.value, p.size());
+  return p;
+}
 
 Participant::~Participant() = default;
 

@@ -1,6 +1,28 @@
 #include "hil/transport/types.h"
 
+#include <mutex>
+
 namespace hil::transport {
+
+void register_rig_type_objects() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // The generated constructors call register<Type>Types(), each its
+    // dependencies first (FrameStamp, ProcessState, TopicCount ...).
+    [[maybe_unused]] const hil_idl::FrameStamp a;
+    [[maybe_unused]] const hil_idl::SensorFrame b;
+    [[maybe_unused]] const hil_idl::PlantTruth c;
+    [[maybe_unused]] const hil_idl::RoadSample d;
+    [[maybe_unused]] const hil_idl::PlantState e;
+    [[maybe_unused]] const hil_idl::ForceDemand f;
+    [[maybe_unused]] const hil_idl::ValveCommand g;
+    [[maybe_unused]] const hil_idl::Gains h;
+    [[maybe_unused]] const hil_idl::RigCommand i;
+    [[maybe_unused]] const hil_idl::RigStatus j;
+    [[maybe_unused]] const hil_idl::Health k;
+    [[maybe_unused]] const hil_idl::TopicCount l;
+  });
+}
 
 std::string_view to_string(hil_idl::ProcessState state) noexcept {
   switch (state) {

@@ -115,17 +115,6 @@ class Monitor {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Registers, once per process, the TypeObject of every rig type in Fast
-/// DDS's process-wide TypeObjectFactory (the generated registerXTypes()).
-/// The rig's types are generated with -typeobject, so every discovered
-/// writer carries its TypeObject, and Fast DDS 2.9.1 builds a DynamicType
-/// from it on the receive thread; for a type whose parts this process has not
-/// registered (Health's sequence<TopicCount>: TopicCount, TopicName) that
-/// dereferences a missing identifier and segfaults. Any process that
-/// discovers the rig's writers without creating an endpoint of each type
-/// (an observer, a probe) must call it before creating its participant.
-void prepare_type_discovery();
-
 /// The participant config the monitor uses for `options` (the rig's, or
 /// options.participant, named options.name).
 transport::ParticipantConfig monitor_participant(const MonitorOptions& options);

@@ -96,15 +96,6 @@ struct TypeOps {
   std::size_t max_size;
 };
 
-/// Registers the TypeObject of every rig type with Fast DDS's TypeObjectFactory
-/// (once per process; thread-safe). Works around a Fast DDS 2.9.1 crash
-/// (TypeObjectFactory::get_sequence_identifier -> TypeIdentifier::_d(), on a
-/// discovery thread) when a participant discovers a remote writer whose type
-/// has a sequence of structs (hil_idl::Health) that this process never
-/// constructed. The recorder, replayer and comparison call it; so should any
-/// process that discovers rig writers without creating every type itself.
-void register_type_objects();
-
 /// Every type known here (the rig's topic types and hil_idl::FrameStamp).
 std::span<const TypeOps* const> known_types() noexcept;
 /// The type `name` ("hil_idl::PlantState" or "PlantState"), or nullptr.

@@ -32,18 +32,6 @@ HIL_RIG_TOPIC_TYPE(health, Health)
 template <Topic t>
 using IdlType = typename TopicTypeOf<t>::type;
 
-/// Registers the XTypes TypeObject of every rig type with Fast DDS's
-/// TypeObjectFactory (once per process; fastddsgen -typeobject code does it
-/// in each type's constructor). Call before creating a participant.
-///
-/// Why: Fast DDS 2.9.1 builds a DynamicType from the TypeObject of every
-/// remote writer it discovers (PDP::check_and_notify_type_discovery). For a
-/// type with a sequence of structs (Health: sequence<TopicCount>) whose
-/// element type this process never registered, it dereferences a null
-/// TypeIdentifier and segfaults: a process that reads some rig topics but not
-/// hil/health crashes as soon as a Health writer appears.
-void register_type_objects();
-
 // The transport's default topic names must be the rig's (one source of truth
 // for the names is topics.h; this keeps the two from drifting apart).
 static_assert(transport::TopicTraits<hil_idl::PlantState>::default_topic == topic_name(Topic::plant_state));

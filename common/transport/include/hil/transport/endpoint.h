@@ -15,9 +15,11 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hil/transport/counters.h"
+#include "hil/transport/discovery.h"
 #include "hil/transport/qos.h"
 
 namespace eprosima::fastdds::dds {
@@ -123,6 +125,8 @@ class ReaderCore {
   ReaderCounters counters() const noexcept;
   std::int32_t matched_writers() const noexcept;
   bool wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const;
+  /// Its writers' liveliness now. @return nullopt if DDS refused
+  std::optional<LivelinessStatus> liveliness() const;
 
   const std::string& topic_name() const noexcept { return topic_name_; }
   const std::string& type_name() const noexcept { return type_name_; }

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "hil/core/problems.h"
+#include "hil/transport/discovery.h"
 
 namespace YAML {
 class Node;
@@ -94,12 +95,24 @@ struct ParticipantConfig {
   static ParticipantConfig from_yaml_string(const std::string& yaml, const std::string& where);
 };
 
+/// How a participant starts.
+enum class StartMode : std::uint8_t {
+  enabled,   ///< at once (the default)
+  /// Not yet: create its readers and writers, then Participant::enable().
+  /// No remote participant is discovered before, so a DiscoveryObserver
+  /// given to enable() sees every one, and every type is registered before
+  /// Fast DDS's discovery threads run (types.h).
+  disabled,
+};
+
 namespace detail {
+class DiscoveryListener;  // participant.cpp
+
 /// What a Participant and its endpoints share; deletes the DDS entities when
 /// the last owner goes.
 class ParticipantCore {
  public:
-  explicit ParticipantCore(const ParticipantConfig& config);
+  ParticipantCore(const ParticipantConfig& config, StartMode start);
   ~ParticipantCore();
   ParticipantCore(const ParticipantCore&) = delete;
   ParticipantCore& operator=(const ParticipantCore&) = delete;
@@ -118,9 +131,13 @@ class ParticipantCore {
   /// @throws std::runtime_error naming the topic and type
   eprosima::fastdds::dds::Topic* topic(const std::string& topic_name, const eprosima::fastdds::dds::TypeSupport& type);
 
+  void enable(DiscoveryObserver* observer);
+  void stop_discovery_reports() noexcept;
+
  private:
   void destroy() noexcept;
 
+  std::unique_ptr<DiscoveryListener> discovery_;
   std::shared_ptr<eprosima::fastdds::dds::DomainParticipantFactory> factory_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -143,10 +160,10 @@ void set_intraprocess_delivery(bool enabled);
 /// movable.
 class Participant {
  public:
-  /// Creates and enables the participant.
+  /// Creates the participant, enabled unless `start` is StartMode::disabled.
   /// @throws hil::ConfigError if `config.validate()` finds problems
   /// @throws std::runtime_error naming what failed (XML file, profile, participant, publisher, subscriber)
-  explicit Participant(const ParticipantConfig& config);
+  explicit Participant(const ParticipantConfig& config, StartMode start = StartMode::enabled);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -155,6 +172,16 @@ class Participant {
 
   const std::string& name() const noexcept { return core_->name(); }
   std::uint32_t domain_id() const noexcept { return core_->domain_id(); }
+
+  /// Enables a participant started disabled (and the readers and writers
+  /// created since); from then on `observer` (may be null) gets every
+  /// discovery event on Fast DDS's threads, until stop_discovery_reports()
+  /// or the participant's end. @throws std::runtime_error if DDS refuses
+  void enable(DiscoveryObserver* observer) { core_->enable(observer); }
+  /// No more discovery events (call before the observer goes).
+  void stop_discovery_reports() noexcept { core_->stop_discovery_reports(); }
+  /// This participant's GUID prefix (its own endpoints' GUIDs start with it).
+  GuidPrefix prefix() const noexcept;
 
   /// Asserts liveliness of every writer with liveliness manual_by_participant.
   /// Real-time safe (no allocation). @return false if DDS refused

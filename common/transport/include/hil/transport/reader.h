@@ -89,6 +89,7 @@ class Reader {
   void interrupt() noexcept { core_->interrupt(); }
 
   ReaderCounters counters() const noexcept { return core_->counters(); }
+  std::optional<LivelinessStatus> liveliness() const { return core_->liveliness(); }
   std::int32_t matched_writers() const noexcept { return core_->matched_writers(); }
   bool wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const {
     return core_->wait_for_matched(count, timeout);

@@ -48,6 +48,20 @@ HIL_TRANSPORT_TOPIC_TRAITS(FrameStamp, "hil/frame_stamp")  // not a rig topic; f
 
 #undef HIL_TRANSPORT_TOPIC_TRAITS
 
+/// Registers the XTypes TypeObject of every rig type (every TopicTraits
+/// above) in Fast DDS's process-wide TypeObjectFactory, once per process,
+/// thread-safe. Call before creating a participant in any process that may
+/// discover the rig's writers; Participant's constructor does it.
+///
+/// Why: the rig's types are generated with -typeobject, so every remote
+/// writer announces its TypeObject, and Fast DDS 2.9.1 builds a DynamicType
+/// from it on a discovery thread (PDP::check_and_notify_type_discovery). For
+/// a type with a sequence of structs (Health: sequence<TopicCount>) whose
+/// parts this process never registered, it dereferences a null
+/// TypeIdentifier and segfaults; and the factory is not thread-safe, so no
+/// type may be registered once discovery runs.
+void register_rig_type_objects();
+
 /// YAML / log spelling of the supervision enums ("running", "record_start", ...).
 std::string_view to_string(hil_idl::ProcessState state) noexcept;
 std::string_view to_string(hil_idl::RigCommandKind kind) noexcept;
