@@ -7,6 +7,10 @@
 add_library(hil_monitor
   src/histogram.cpp
   src/monitor.cpp
+  src/discovery.cpp
+  src/loop_join.cpp
+  src/series.cpp
+  src/snapshot.cpp
   src/thresholds.cpp
   src/render.cpp
   src/schema_check.cpp

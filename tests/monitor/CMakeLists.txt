@@ -3,7 +3,7 @@
 # the page in headless Chromium (skipped where chromium or tools/web's npm
 # packages are absent).
 if(TARGET hil_monitor)
-  hil_add_gtest(NAME test_monitor_unit SOURCES test_monitor_unit.cpp LIBS hil_monitor LABELS "unit;dds")
+  hil_add_gtest(NAME test_monitor_unit SOURCES test_monitor_unit.cpp test_loop_join.cpp LIBS hil_monitor LABELS "unit;dds")
 endif()
 
 set(_hil_rig_exes hil-monitor hil-plant hil-ingest hil-force-controller hil-valve-controller hil-tuner)
