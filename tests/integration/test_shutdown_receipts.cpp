@@ -154,6 +154,31 @@ TEST(ShutdownReceipts, AStoppingStatusAsksForReceipts) {
   EXPECT_FALSE(table.observe(s));  // another launch's process is not ours to answer
 }
 
+// Only the readers of participants that published this rig's RigStatus
+// count for a writer's start (a foreign reader publishes none; another
+// launch's participant is not a member either).
+TEST(ShutdownReceipts, OnlyMembersReadersCountForTheStart) {
+  PeerTable table(kRig);
+  const transport::GuidPrefix collector{1, 2, 3}, foreign{9, 9, 9}, other_launch{7, 7, 7};
+  const auto reader = [](const transport::GuidPrefix& p, std::uint8_t entity) {
+    transport::Guid g{};
+    std::copy(p.begin(), p.end(), g.begin());
+    g[15] = entity;
+    return g;
+  };
+  const std::vector<transport::Guid> matched = {reader(collector, 1), reader(foreign, 1), reader(collector, 2),
+                                                reader(other_launch, 1)};
+  EXPECT_EQ(table.member_readers(matched), 0) << "nobody is known yet";
+  table.observe(status("launch", hil_idl::PROCESS_RUNNING, "observer ready"), collector);
+  hil_idl::RigStatus theirs = status("launch", hil_idl::PROCESS_RUNNING, "observer ready");
+  theirs.rig_id(0x9999);
+  table.observe(theirs, other_launch);
+  EXPECT_TRUE(table.is_member(collector));
+  EXPECT_FALSE(table.is_member(foreign));
+  EXPECT_FALSE(table.is_member(other_launch));
+  EXPECT_EQ(table.member_readers(matched), 2) << "the collector's two readers, not the foreign or other launch's";
+}
+
 TEST(ShutdownReceipts, CommandAcknowledgedByLastCommandSeqOrStop) {
   PeerTable table(kRig);
   const std::vector<std::string> peers{"ingest", "force_controller", "valve_controller"};

@@ -13,6 +13,7 @@
 //   215 Launch.SecondRigOnTheDomainIsRefused    216/217 Bridge.BypassCrossesTheLink
 //   218 Launch.StalledPlantStopsTheRig          219 Launch.ForeignReaderDoesNotHoldTheShutdown
 //   220 Launch.SpinningRealtimeThreadIsDemoted  221 Launch.ObserversComeAndGoAroundARealtimeRigUnderLoad
+//   222 Launch.ForeignReaderBeforeTheRigCostsNoRow
 // UDP ports of the DAQ link: 66x0/66x1 per test; discovery server 11830.
 
 #include <fcntl.h>

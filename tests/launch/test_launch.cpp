@@ -390,6 +390,50 @@ TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
   fs::remove_all(dir);
 }
 
+/// Issue 20, the start phase: a reliable foreign reader (hil monitor) on the
+/// domain before the rig starts matches every writer first. The writers
+/// count only the readers of the rig's members (participants that publish
+/// its RigStatus), so each still waits for the collector's reader: with an
+/// observer expected and none there, the writers say so instead of
+/// counting the monitor, and every lockstep run with the collector has all
+/// its rows (two runs, the monitor attached throughout).
+TEST(Launch, ForeignReaderBeforeTheRigCostsNoRow) {
+  ShmWatch shm({222});
+  const auto dir = temp_dir("foreign_first");
+  Process monitor({bin("hil-monitor"), "--rig", kDefaultRig, "--set", "domain_id=222", "--reliable", "--log-level",
+                   "warn"},
+                  dir / "monitor.log");
+  std::this_thread::sleep_for(1500ms);  // it is up (a run that races it would only make the test weaker)
+  ASSERT_TRUE(monitor.running()) << read_file(dir / "monitor.log");
+  // The property itself: one observer expected, none there but the monitor.
+  // Counted, it would complete every writer's expected readers; it is not,
+  // so the writers report the missing reader (and the plant, its observer).
+  {
+    const auto r = run(launch(kDefaultRig, 222,
+                              {"--no-collect", "--set", "timing.observers=1", "--set", "timing.match_timeout_s=3",
+                               "--set", "scenario.duration=1"}),
+                       dir / "unobserved.log");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("[ingest] "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("writer of hil/sensor_frame: 1 of 2 expected readers matched after 3 s"),
+              std::string::npos)
+        << "the foreign reader was counted as the rig's observer\n" << r.output;
+    EXPECT_NE(r.output.find("0 of 1 observer(s)"), std::string::npos) << r.output;
+  }
+  for (int i = 0; i < 2; ++i) {
+    const auto r = run(launch(kDefaultRig, 222,
+                              {"--set", "scenario.duration=1", "--out", (dir / ("rig" + std::to_string(i) + ".csv")).string()}),
+                       dir / ("launch" + std::to_string(i) + ".log"));
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("rows: 1000 of 1000 collected (0 incomplete)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("result: ok"), std::string::npos) << r.output;
+  }
+  monitor.signal(SIGTERM);
+  EXPECT_EQ(monitor.wait(30s), 0) << read_file(dir / "monitor.log");
+  EXPECT_EQ(join(shm.orphans()), "");
+  fs::remove_all(dir);
+}
+
 /// dir/rig.yaml: the real-time rig (its scenario by absolute path) with the
 /// force controller's line replaced by `force_line` when given.
 void realtime_rig(const fs::path& dir, const std::string& force_line = "") {

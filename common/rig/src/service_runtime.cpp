@@ -164,22 +164,35 @@ void ServiceRuntime::watch_commands(transport::Waiter& waiter) const { waiter.ad
 bool ServiceRuntime::announce_ready() {
   const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
   bool all = true;
+  // A writer counts only the readers of the rig's members (participants that
+  // published a RigStatus of this rig: its processes and observers), so a
+  // foreign reader that matched first (a hil monitor started before the rig)
+  // does not let it start before an observer it waits for has matched.
+  const auto have = [this](const Tracked& t) {
+    return t.writer ? peers_.member_readers(t.writer->matched_reader_guids()) : t.reader->matched_writers();
+  };
   for (const auto& t : tracked_) {
     if (t.expected <= 0) continue;
     bool ok = false;
     while (!ok && running()) {
       const auto left = deadline - std::chrono::steady_clock::now();
-      const auto slice = std::min<std::chrono::nanoseconds>(std::chrono::milliseconds(100),
+      const auto slice = std::min<std::chrono::nanoseconds>(std::chrono::milliseconds(t.writer ? 10 : 100),
                                                             std::max<std::chrono::nanoseconds>(left, {}));
-      ok = t.writer ? t.writer->wait_for_matched(t.expected, slice) : t.reader->wait_for_matched(t.expected, slice);
+      if (t.writer) {
+        take_peer_statuses();
+        ok = have(t) >= t.expected;
+        if (!ok) std::this_thread::sleep_for(slice);
+      } else {
+        ok = t.reader->wait_for_matched(t.expected, slice);
+      }
       if (std::chrono::steady_clock::now() >= deadline) break;
       housekeeping();
     }
     if (!ok) {
       all = false;
-      const std::int32_t have = t.writer ? t.writer->matched_readers() : t.reader->matched_writers();
+      const std::int32_t have_now = have(t);
       spdlog::warn("{} of {}: {} of {} expected {} matched after {} s; continuing without them",
-                   t.writer ? "writer" : "reader", topic_name(t.topic), have, t.expected,
+                   t.writer ? "writer" : "reader", topic_name(t.topic), have_now, t.expected,
                    t.writer ? "readers" : "writers", rig_.timing.match_timeout_s);
     }
     if (!running()) return false;
@@ -203,7 +216,7 @@ bool ServiceRuntime::wait_for_peers_ready() {
   auto done = [&] { return missing.empty() && observers.size() >= want_observers; };
   while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
     if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
-      peers_.observe(s);
+      peers_.observe(s, transport::prefix_of(meta.writer_guid));
       const std::string who = s.process().to_string();
       // Another launch's process or observer on this domain is not a peer of
       // ours, whatever its name (rig_identity.h; the launcher names it).
@@ -301,7 +314,7 @@ bool ServiceRuntime::take_peer_statuses() {
   hil_idl::RigStatus s;
   transport::SampleMeta meta;
   while (peer_status_reader_->take(s, meta)) {
-    if (s.process().to_string() != name_) asked = peers_.observe(s) || asked;
+    if (s.process().to_string() != name_) asked = peers_.observe(s, transport::prefix_of(meta.writer_guid)) || asked;
   }
   return asked;
 }
@@ -469,7 +482,7 @@ bool ServiceRuntime::observe_peers_until(std::chrono::seconds budget, const std:
   transport::SampleMeta meta;
   while (!settled() && std::chrono::steady_clock::now() < deadline) {
     if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(10)) && s.process().to_string() != name_) {
-      peers_.observe(s);
+      peers_.observe(s, transport::prefix_of(meta.writer_guid));
     }
   }
   return settled();

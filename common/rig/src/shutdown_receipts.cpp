@@ -45,14 +45,21 @@ FrameCounts ReceiptTracker::receipts() const noexcept {
   return r;
 }
 
-bool PeerTable::observe(const hil_idl::RigStatus& s) {
+bool PeerTable::observe(const hil_idl::RigStatus& s, const transport::GuidPrefix& from) {
   if (s.rig_id() != 0 && own_rig_id_ != 0 && s.rig_id() != own_rig_id_) return false;
+  if (from != transport::GuidPrefix{}) members_.insert(from);
   Peer& p = peers_[s.process().to_string()];
   p.state = s.state();
   p.observer = s.detail().to_string().rfind(std::string(kObserverDetailPrefix), 0) == 0;
   p.last_command_seq = s.last_command_seq();
   p.received = s.received_frames();
   return s.state() == hil_idl::PROCESS_STOPPED && !s.sent_frames().empty();
+}
+
+std::int32_t PeerTable::member_readers(const std::vector<transport::Guid>& readers) const {
+  std::int32_t n = 0;
+  for (const auto& g : readers) n += is_member(transport::prefix_of(g)) ? 1 : 0;
+  return n;
 }
 
 std::vector<PeerTable::Missing> PeerTable::missing_receipts(const FrameCounts& sent) const {

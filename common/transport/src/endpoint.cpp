@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
@@ -142,6 +143,17 @@ struct WriterCore::Listener final : public dds::DataWriterListener {
 
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
     store_max(matched_total_, s.total_count);
+    {
+      // Which readers (get_matched_subscriptions is RETCODE_UNSUPPORTED in 2.9.1).
+      eprosima::fastrtps::rtps::GUID_t g;
+      eprosima::fastrtps::rtps::iHandle2GUID(g, s.last_subscription_handle);
+      Guid guid{};
+      std::memcpy(guid.data(), g.guidPrefix.value, 12);
+      std::memcpy(guid.data() + 12, g.entityId.value, 4);
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      if (s.current_count_change > 0) readers_.insert(guid);
+      if (s.current_count_change < 0) readers_.erase(guid);
+    }
     match_.set(s.current_count);
     spdlog::debug("hil::transport: writer '{}': {} reader(s) matched ({:+d})", topic_, s.current_count,
                   s.current_count_change);
@@ -179,6 +191,8 @@ struct WriterCore::Listener final : public dds::DataWriterListener {
   std::atomic<std::uint32_t> last_policy_{0};
   std::atomic<std::uint64_t> liveliness_lost_{0};
   MatchWaiter match_;
+  mutable std::mutex readers_mutex_;
+  std::set<Guid> readers_;  // the matched readers
   LogLimiter log_deadline_, log_incompatible_, log_liveliness_;
 };
 
@@ -251,6 +265,11 @@ WriterCounters WriterCore::counters() const noexcept {
 }
 
 std::int32_t WriterCore::matched_readers() const noexcept { return listener_->match_.current(); }
+
+std::vector<Guid> WriterCore::matched_reader_guids() const {
+  std::lock_guard<std::mutex> lock(listener_->readers_mutex_);
+  return {listener_->readers_.begin(), listener_->readers_.end()};
+}
 
 bool WriterCore::wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const {
   return listener_->match_.wait_for(count, timeout);

@@ -28,11 +28,13 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <hil_idl/RigStatus.h>
 #include "hil/rig/topics.h"
+#include "hil/transport/discovery.h"
 
 namespace hil::rig {
 
@@ -115,9 +117,17 @@ class PeerTable {
   explicit PeerTable(std::uint64_t own_rig_id) : own_rig_id_(own_rig_id) {}
 
   /// Takes one RigStatus, keeping the newest per process; another launch's
-  /// (non-zero id other than ours, both non-zero) is ignored.
+  /// (non-zero id other than ours, both non-zero) is ignored. `from`: the
+  /// participant that wrote it, a member of this rig from then on.
   /// @return true if it asks for receipts: a process that stopped and lists sent_frames
-  bool observe(const hil_idl::RigStatus& status);
+  bool observe(const hil_idl::RigStatus& status, const transport::GuidPrefix& from = {});
+
+  /// Whether the participant `prefix` published a RigStatus of this rig (a
+  /// loop process or an observer: every reader the rig's writers wait for),
+  /// unlike a foreign reader (a hil monitor, a probe) that publishes none.
+  bool is_member(const transport::GuidPrefix& prefix) const { return members_.count(prefix) > 0; }
+  /// How many of `readers` belong to members.
+  std::int32_t member_readers(const std::vector<transport::Guid>& readers) const;
 
   struct Missing {
     std::string observer;
@@ -143,6 +153,7 @@ class PeerTable {
   };
   std::uint64_t own_rig_id_;
   std::map<std::string, Peer> peers_;
+  std::set<transport::GuidPrefix> members_;
 };
 
 }  // namespace hil::rig

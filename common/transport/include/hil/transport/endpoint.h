@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hil/transport/counters.h"
 #include "hil/transport/discovery.h"
@@ -65,6 +66,8 @@ class WriterCore {
 
   WriterCounters counters() const noexcept;
   std::int32_t matched_readers() const noexcept;
+  /// The GUIDs of the readers matched now (their prefix: their participant).
+  std::vector<Guid> matched_reader_guids() const;
   /// Blocks until at least `count` readers are matched or `timeout` passes.
   bool wait_for_matched(std::int32_t count, std::chrono::nanoseconds timeout) const;
   /// Blocks until every matched reliable reader has acknowledged every sample
