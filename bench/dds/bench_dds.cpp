@@ -68,6 +68,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <hil_idl/SensorFramePubSubTypes.h>
 
+#include "hil/core/percentile.h"
 #include "hil/rig/realtime.h"
 
 namespace {
@@ -291,11 +292,7 @@ void stop_children(const std::vector<pid_t>& pids) {
 
 void report(benchmark::State& state, std::vector<std::int64_t>& rtt, std::uint64_t timeouts) {
   std::sort(rtt.begin(), rtt.end());
-  auto q = [&](double p) {
-    if (rtt.empty()) return 0.0;
-    const auto i = static_cast<std::size_t>(p * static_cast<double>(rtt.size() - 1));
-    return static_cast<double>(rtt[i]) * 1e-3;
-  };
+  auto q = [&](double p) { return static_cast<double>(hil::percentile_of_sorted(rtt, p)) * 1e-3; };
   state.counters["p50_us"] = q(0.50);
   state.counters["p90_us"] = q(0.90);
   state.counters["p99_us"] = q(0.99);

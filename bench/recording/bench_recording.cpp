@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include "hil/core/percentile.h"
 #include "hil/recording/cdr.h"
 #include "hil/recording/recorder.h"
 #include "hil/recording/replayer.h"
@@ -392,12 +393,7 @@ void BM_RecordMaxRate(benchmark::State& state) {
   machine(state, l1);
 }
 
-std::int64_t pct(std::vector<std::int64_t> v, double p) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+std::int64_t pct(std::vector<std::int64_t> v, double p) { return hil::percentile(v, p); }
 
 void BM_ReplayTiming(benchmark::State& state) {
   const double l1 = load1();

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "hil/rig/rig_identity.h"
+#include "hil/core/percentile.h"
 
 namespace hil::launch {
 
@@ -15,10 +16,7 @@ LatencyStats latency_stats(std::vector<std::int64_t> ns, std::int64_t period_ns)
   s.over_period = static_cast<std::size_t>(
       std::count_if(ns.begin(), ns.end(), [period_ns](std::int64_t v) { return v > period_ns; }));
   std::sort(ns.begin(), ns.end());
-  auto q = [&](double p) {
-    const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(ns.size()))) ;
-    return static_cast<double>(ns[std::min(ns.size() - 1, i == 0 ? 0 : i - 1)]) * 1e-3;
-  };
+  auto q = [&](double p) { return static_cast<double>(percentile_of_sorted(ns, p)) * 1e-3; };
   s.p50_us = q(0.50);
   s.p90_us = q(0.90);
   s.p99_us = q(0.99);

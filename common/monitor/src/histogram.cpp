@@ -4,16 +4,14 @@
 #include <bit>
 #include <cmath>
 
+#include "hil/core/percentile.h"
 namespace hil::monitor {
 
 Percentiles exact_percentiles(std::vector<std::int64_t>& v) {
   Percentiles p;
   p.count = v.size();
   if (v.empty()) return p;
-  const auto rank = [&](double q) {
-    const auto r = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-    return std::clamp<std::size_t>(r, 1, v.size()) - 1;
-  };
+  const auto rank = [&](double q) { return static_cast<std::size_t>(nearest_rank(q, v.size()) - 1); };
   double sum = 0.0;
   std::int64_t mx = v.front();
   for (const auto x : v) {
@@ -74,8 +72,7 @@ void Histogram::clear() noexcept { *this = Histogram{}; }
 
 std::int64_t Histogram::percentile(double p) const noexcept {
   if (count_ == 0) return 0;
-  auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_)));
-  rank = std::max<std::uint64_t>(rank, 1);
+  const std::uint64_t rank = nearest_rank(p, count_);
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < kBuckets; ++i) {
     seen += buckets_[i];

@@ -8,6 +8,8 @@
 #include <bit>
 #include <cstdlib>
 
+#include "hil/core/percentile.h"
+
 namespace hil::rig {
 
 std::size_t LatencyHistogram::bucket_of(std::int64_t ns) noexcept {
@@ -35,13 +37,11 @@ void LatencyHistogram::record(std::int64_t ns) noexcept {
 
 std::int64_t LatencyHistogram::percentile(double p) const noexcept {
   if (count_ == 0) return 0;
-  p = std::clamp(p, 0.0, 1.0);
-  auto rank = static_cast<std::uint64_t>(p * static_cast<double>(count_));
-  if (rank >= count_) rank = count_ - 1;
+  const std::uint64_t rank = nearest_rank(p, count_);  // hil/core/percentile.h
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < kBuckets; ++i) {
     seen += buckets_[i];
-    if (seen > rank) return std::min(upper_edge(i), max_);
+    if (seen >= rank) return std::min(upper_edge(i), max_);
   }
   return max_;
 }
