@@ -276,7 +276,8 @@ TEST(ReceiptTracker, EveryArrivalOrderOfFiveSamples) {
 
 // The observer's answering rule, against a model written out here: silent
 // until a process asks; then at once on every ask, and on a change of the
-// receipts only kMinInterval_ns after the last publication. Checked over
+// receipts only kMinInterval_ns after the last publication (within the
+// answer window, which 6 events of at most 4 ms never leave). Checked over
 // every sequence of 6 events (ask / grow / wait 4 ms / nothing).
 TEST(ReceiptAnswers, EverySequenceOfAsksGrowthAndTime) {
   enum Event { ask, grow, wait, nothing };
@@ -330,6 +331,13 @@ TEST(ReceiptAnswers, GrowthIsAnsweredTenMillisecondsApartAtMost) {
   EXPECT_TRUE(a.due(false, 70'000'000, now_r));
   a.published(r, 70'000'000);
   EXPECT_FALSE(a.due(false, 90'000'000, now_r)) << "unchanged";
+  // The answer window ends kAnswerWindow_ns after the last ask: growth is news no more.
+  r[1] = 7;
+  EXPECT_TRUE(a.due(false, 60'000'000 + ReceiptAnswers::kAnswerWindow_ns - 1, now_r));
+  a.published(r, 60'000'000 + ReceiptAnswers::kAnswerWindow_ns - 1);
+  r[1] = 8;
+  EXPECT_FALSE(a.due(false, 60'000'000 + ReceiptAnswers::kAnswerWindow_ns + 50'000'000, now_r));
+  EXPECT_TRUE(a.due(true, 60'000'000 + ReceiptAnswers::kAnswerWindow_ns + 60'000'000, now_r)) << "a new ask";
 }
 
 }  // namespace

@@ -147,7 +147,13 @@ TEST_F(LaunchPlanTest, EveryMistakeNamesItsKey) {
   const std::string no_end = error_of([&] {
     plan(write("  ds: {executable: hil-discovery-server, role: auxiliary}\n  m: {executable: hil-monitor, role: monitor}\n"));
   });
-  EXPECT_NE(no_end.find("every process is a monitor or auxiliary"), std::string::npos) << no_end;
+  EXPECT_NE(no_end.find("no process has role plant or loop"), std::string::npos) << no_end;
+  // ... also when the launcher adds its recorder (which waits for a plant's SHUTDOWN).
+  const std::string no_end_recorded = error_of([&] {
+    plan(write("  ds: {executable: hil-discovery-server, role: auxiliary}\n",
+               "record: {enabled: true, file: " + (dir_ / "s.db3").string() + "}\n"));
+  });
+  EXPECT_NE(no_end_recorded.find("no process has role plant or loop"), std::string::npos) << no_end_recorded;
   // A name the launcher needs for its own process.
   LaunchOptions with_monitor;
   with_monitor.monitor_summary = (dir_ / "m.json").string();

@@ -12,7 +12,7 @@
 // other program gets only its `args`. What a process is to the run is its
 // declared `role:` (plant, loop, recorder, monitor, auxiliary; rig_config.h):
 // monitors and auxiliary processes have no end of their own and are stopped
-// (SIGTERM) once every other process is done (plan.h).
+// (SIGTERM) once every other process is done (run_phases.h).
 //
 // The run ends when the plant finishes the scenario (its RigCommand SHUTDOWN,
 // or its exit 0): the others get --grace seconds to exit on their own, then
@@ -150,7 +150,8 @@ int main(int argc, char** argv) {
                plan.rig.scenario.sim.rate_hz, plan.rig.domain_id, plan.children.size());
   spdlog::info("{}", hil::sim::describe_valve(plan.rig.scenario.plant));
   if (plan.plant_name.empty()) {
-    spdlog::info("no process has role: plant: the run ends when every process of the loop has exited");
+    spdlog::warn("no process has role: plant (rig file, processes.<name>.role): the run ends when every process "
+                 "of the loop has exited; no progress watchdog, no safe-state column, no end-of-run counts");
   }
   spdlog::info("rig id {} (HIL_RIG_ID of every process)", hil::rig::rig_id_text(rig_id));
 

@@ -60,7 +60,7 @@ RigObserver::RigObserver(const rig::RigConfig& rig, Options options)
         if (name == options_.participant_name) return;
         const bool ours_by_name = std::any_of(rig_.processes.begin(), rig_.processes.end(),
                                               [&](const rig::ProcessConfig& pc) { return pc.name == name; });
-        const bool other_id = s.rig_id() != 0 && s.rig_id() != options_.rig_id;
+        const bool other_id = !rig::same_launch(s.rig_id(), options_.rig_id);
         if (!ours_by_name || other_id) {
           const std::string key = name + "@" + rig::rig_id_text(s.rig_id());
           if (foreign_.count(key) == 0) {

@@ -75,6 +75,15 @@ LaunchPlan make_plan(rig::RigConfig rig, const LaunchOptions& options, const fs:
   if (!plan.collect && !options.out_csv.empty()) {
     throw std::invalid_argument("--out needs the collector (drop --no-collect)");
   }
+  // The rig's own processes (not the recorder the launcher may add, which
+  // waits for a plant's SHUTDOWN): one of them must end on its own.
+  if (std::none_of(rig.processes.begin(), rig.processes.end(), [](const rig::ProcessConfig& p) {
+        return p.role == rig::ProcessRole::plant || p.role == rig::ProcessRole::loop;
+      })) {
+    throw ConfigError(rig.source + ": processes: no process has role plant or loop (the others have no end of " +
+                      "their own, so the run would never end)");
+  }
+  plan.plant_name = rig.plant_name();
   // `record: {enabled: true, ...}`: hil-record joins the rig as process
   // "recorder"; the block is checked here (and again by hil-record, which
   // reads it from the rig file), so a bad key starts nothing. Never
@@ -117,7 +126,6 @@ LaunchPlan make_plan(rig::RigConfig rig, const LaunchOptions& options, const fs:
     s.path = resolve_executable(p, bin_dir, rig);
     s.restart = p.restart;
     s.max_restarts = p.max_restarts;
-    if (p.role == rig::ProcessRole::plant) plan.plant_name = p.name;
     // The project's programs take --rig/--name/--set (the hil-* command-line
     // convention, docs/architecture.md); any other program gets only its args.
     if (fs::path(s.path).filename().string().rfind("hil-", 0) == 0) {
@@ -134,11 +142,6 @@ LaunchPlan make_plan(rig::RigConfig rig, const LaunchOptions& options, const fs:
     }
     s.args.insert(s.args.end(), p.args.begin(), p.args.end());
     plan.children.push_back(std::move(s));
-  }
-  if (std::none_of(plan.children.begin(), plan.children.end(),
-                   [](const ChildSpec& s) { return rig::ends_on_its_own(s.role); })) {
-    throw ConfigError(rig.source + ": processes: every process is a monitor or auxiliary (no end of its own): " +
-                      "give the loop's processes role plant or loop");
   }
   // The rig as its processes see it. (The deeper history needs nothing
   // here: the collector's and the recorder's readers are deep anyway.)

@@ -187,10 +187,13 @@ Json Monitor::Impl::build(double window_s) {
   std::vector<std::int64_t> window = loop.window_ns(), rx_window = loop.rx_window_ns();
   loop_j["from"] = "hil/sensor_frame";
   loop_j["to"] = "hil/valve_command";
-  loop_j["window"] = pct_json(exact_percentiles(window));
-  loop_j["total"] = pct_json(loop.total().percentiles());
+  const Percentiles lw = exact_percentiles(window);
+  const Percentiles lt = loop.total().percentiles();
+  const Percentiles lrx = loop.rx_total().percentiles();
+  loop_j["window"] = pct_json(lw);
+  loop_j["total"] = pct_json(lt);
   loop_j["rx_window"] = pct_json(exact_percentiles(rx_window));
-  loop_j["rx_total"] = pct_json(loop.rx_total().percentiles());
+  loop_j["rx_total"] = pct_json(lrx);
   loop_j["frames"] = loop.frames();
   loop_j["answered"] = loop.answered();
   loop_j["unanswered"] = loop.unanswered();
@@ -206,12 +209,6 @@ Json Monitor::Impl::build(double window_s) {
     return h.bin(edges);
   }();
   loop_j["histogram"] = std::move(hist);
-  const Percentiles lt = loop.total().percentiles();
-  const Percentiles lw = [&] {
-    std::vector<std::int64_t> copy = loop.window_ns();
-    return exact_percentiles(copy);
-  }();
-  const Percentiles lrx = loop.rx_total().percentiles();
   loop.clear_window();
   s["loop"] = std::move(loop_j);
 

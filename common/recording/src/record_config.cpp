@@ -205,15 +205,7 @@ std::map<std::string, std::string> rig_metadata(const rig::RigConfig& rig) {
   m["controller_cascade"] = c.uses_cascade() ? "1" : "0";
   m["controller_tuned"] = c.uses_tuner() ? "1" : "0";
   m["initial_gains"] = json_gains(c.gains);
-  m["plant_process"] = "plant";
-  for (const auto& p : rig.processes) {
-    if (p.executable.find("hil-plant") != std::string::npos || p.executable.find("hil-bridge") != std::string::npos) {
-      m["plant_process"] = p.name;
-    }
-  }
-  for (const auto& p : rig.processes) {
-    if (p.name == "plant") m["plant_process"] = "plant";
-  }
+  m["plant_process"] = rig.plant_name();  // role: plant (rig_config.h); empty: none
   return m;
 }
 

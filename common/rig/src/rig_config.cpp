@@ -279,6 +279,13 @@ transport::ParticipantConfig RigConfig::participant(const std::string& process_n
   return c;
 }
 
+std::string RigConfig::plant_name() const {
+  for (const auto& p : processes) {
+    if (p.role == ProcessRole::plant) return p.name;
+  }
+  return "";
+}
+
 const ProcessConfig* RigConfig::process(const std::string& n) const {
   for (const auto& p : processes) {
     if (p.name == n) return &p;

@@ -209,7 +209,7 @@ bool RunCollector::take_all() {
     hil_idl::RigStatus s;
     while (status_r_->take(s, meta)) {
       any = true;
-      const bool ours = s.rig_id() == 0 || rig_id_ == 0 || s.rig_id() == rig_id_;
+      const bool ours = same_launch(s.rig_id(), rig_id_);
       if (ours && s.state() == hil_idl::PROCESS_STOPPED && !s.sent_frames().empty()) receipt_asked_ = true;
       if (s.process().to_string() != options_.plant_name) continue;
       const bool safe = s.state() == hil_idl::PROCESS_SAFE_STATE;

@@ -205,35 +205,44 @@ bool ServiceRuntime::announce_ready() {
 
 bool ServiceRuntime::wait_for_peers_ready() {
   if (role_ != Role::plant) return true;
+  // Every RigStatus goes through take_peer_statuses() into peers_ (one
+  // reader, one table: the handshake, the receipts and the start phase's
+  // membership all read it), so none is consumed here behind its back.
   std::set<std::string> missing(rig_.timing.wait_for.begin(), rig_.timing.wait_for.end());
   missing.erase(name_);
   std::set<std::string> observers;
-  std::set<std::string> foreign;
+  std::set<std::string> foreign_logged;
   const std::size_t want_observers = static_cast<std::size_t>(std::max(0, rig_.timing.observers));
   const auto deadline = std::chrono::steady_clock::now() + seconds(rig_.timing.match_timeout_s);
-  hil_idl::RigStatus s;
-  transport::SampleMeta meta;
-  auto done = [&] { return missing.empty() && observers.size() >= want_observers; };
-  while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
-    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100))) {
-      peers_.observe(s, transport::prefix_of(meta.writer_guid));
-      const std::string who = s.process().to_string();
-      // Another launch's process or observer on this domain is not a peer of
-      // ours, whatever its name (rig_identity.h; the launcher names it).
-      const std::uint64_t own_id = status_.rig_id();
-      if (s.rig_id() != 0 && own_id != 0 && s.rig_id() != own_id) {
-        if (foreign.insert(who + "@" + rig_id_text(s.rig_id())).second) {
-          spdlog::warn("RigStatus of '{}' of another rig ({}) on this domain: not a peer", who, rig_id_text(s.rig_id()));
-        }
-        continue;
-      }
-      if (s.state() == hil_idl::PROCESS_RUNNING || s.state() == hil_idl::PROCESS_DEGRADED) {
-        if (missing.erase(who) > 0) spdlog::info("peer '{}' ready", who);
-        if (s.detail().to_string().rfind(std::string(kObserverDetailPrefix), 0) == 0 && observers.insert(who).second) {
-          spdlog::info("observer '{}' ready", who);
-        }
+  const auto update = [&] {
+    for (auto it = missing.begin(); it != missing.end();) {
+      if (peers_.ready(*it)) {
+        spdlog::info("peer '{}' ready", *it);
+        it = missing.erase(it);
+      } else {
+        ++it;
       }
     }
+    for (const auto& o : peers_.ready_observers()) {
+      if (observers.insert(o).second) spdlog::info("observer '{}' ready", o);
+    }
+    // Another launch's process or observer on this domain is not a peer of
+    // ours, whatever its name (rig_identity.h; the launcher names it).
+    for (const auto& f : peers_.foreign()) {
+      if (foreign_logged.insert(f).second) spdlog::warn("RigStatus of '{}' of another rig on this domain: not a peer", f);
+    }
+  };
+  auto done = [&] { return missing.empty() && observers.size() >= want_observers; };
+  take_peer_statuses();
+  update();
+  while (!done() && running() && std::chrono::steady_clock::now() < deadline) {
+    hil_idl::RigStatus s;
+    transport::SampleMeta meta;
+    if (peer_status_reader_->wait_take(s, meta, std::chrono::milliseconds(100)) && s.process().to_string() != name_) {
+      peers_.observe(s, transport::prefix_of(meta.writer_guid));
+    }
+    take_peer_statuses();
+    update();
     housekeeping();
   }
   if (done()) return true;

@@ -1,8 +1,14 @@
 #include "hil/rig/shutdown_receipts.h"
 
+#include "hil/rig/rig_identity.h"
+
 #include <algorithm>
 
 namespace hil::rig {
+
+// RigStatus carries one count per topic in a bounded sequence: a topic more
+// than it holds would make every RigStatus write fail.
+static_assert(kTopicCount <= hil_idl::RIG_STATUS_MAX_TOPICS, "raise RIG_STATUS_MAX_TOPICS in idl/RigStatus.idl");
 
 void put_counts(const FrameCounts& counts, std::vector<std::uint64_t>& out) {
   out.assign(counts.begin(), counts.end());
@@ -46,7 +52,10 @@ FrameCounts ReceiptTracker::receipts() const noexcept {
 }
 
 bool PeerTable::observe(const hil_idl::RigStatus& s, const transport::GuidPrefix& from) {
-  if (s.rig_id() != 0 && own_rig_id_ != 0 && s.rig_id() != own_rig_id_) return false;
+  if (!same_launch(s.rig_id(), own_rig_id_)) {
+    foreign_.insert(s.process().to_string() + "@" + rig_id_text(s.rig_id()));
+    return false;
+  }
   if (from != transport::GuidPrefix{}) members_.insert(from);
   Peer& p = peers_[s.process().to_string()];
   p.state = s.state();
@@ -60,6 +69,20 @@ std::int32_t PeerTable::member_readers(const std::vector<transport::Guid>& reade
   std::int32_t n = 0;
   for (const auto& g : readers) n += is_member(transport::prefix_of(g)) ? 1 : 0;
   return n;
+}
+
+bool PeerTable::ready(const std::string& process) const {
+  const auto it = peers_.find(process);
+  return it != peers_.end() &&
+         (it->second.state == hil_idl::PROCESS_RUNNING || it->second.state == hil_idl::PROCESS_DEGRADED);
+}
+
+std::vector<std::string> PeerTable::ready_observers() const {
+  std::vector<std::string> out;
+  for (const auto& [name, p] : peers_) {
+    if (p.observer && ready(name)) out.push_back(name);
+  }
+  return out;
 }
 
 std::vector<PeerTable::Missing> PeerTable::missing_receipts(const FrameCounts& sent) const {

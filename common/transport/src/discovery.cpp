@@ -1,11 +1,13 @@
 #include "hil/transport/discovery.h"
 
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
 
 #include "discovery_listener.h"
 #include "hil/transport/participant.h"
@@ -110,12 +112,17 @@ void ParticipantCore::enable(DiscoveryObserver* observer) {
   }
 }
 
-// The listener object itself stays until the participant is deleted (a
-// callback may still be on its way out of it).
+// Fast DDS 2.9.1's set_listener waits (up to its timeout) for callbacks
+// that are running; past it, the flag keeps a late callback from reaching
+// the observer, and the listener object stays until the participant goes.
 void ParticipantCore::stop_discovery_reports() noexcept {
   if (!discovery_) return;
   discovery_->stop();
-  if (participant_ != nullptr) participant_->set_listener(nullptr);
+  if (participant_ != nullptr &&
+      participant_->set_listener(nullptr, std::chrono::seconds(2)) != ReturnCode_t::RETCODE_OK) {
+    spdlog::warn("hil::transport: participant '{}': a discovery callback still ran 2 s after the reports stopped",
+                 name_);
+  }
 }
 
 }  // namespace detail

@@ -22,7 +22,7 @@ class DiscoveryListener final : public eprosima::fastdds::dds::DomainParticipant
   void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
 
-  /// No more events (a callback already running finishes).
+  /// No more events (ParticipantCore::stop_discovery_reports() also waits for a running one).
   void stop() noexcept { stopped_.store(true); }
 
  private:

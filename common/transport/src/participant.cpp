@@ -306,9 +306,13 @@ ParticipantCore::ParticipantCore(const ParticipantConfig& c, StartMode start)
     qos.properties().properties().emplace_back(key, value);
   }
 
+  // The factory's autoenable flag is process-wide: turned off for one
+  // participant only, under a lock every participant's creation takes, so
+  // one created at the same moment on another thread is not disabled too.
+  static std::mutex factory_qos_mutex;
+  std::lock_guard<std::mutex> factory_lock(factory_qos_mutex);
   if (start == StartMode::disabled) {
-    // The factory's autoenable flag is process-wide: off for this one
-    // participant only (its publisher, subscriber and endpoints follow it).
+    // Its publisher, subscriber and endpoints follow it.
     dds::DomainParticipantFactoryQos saved;
     factory_->get_qos(saved);
     dds::DomainParticipantFactoryQos off = saved;

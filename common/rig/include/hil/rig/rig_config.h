@@ -197,6 +197,8 @@ struct RigConfig {
   /// The participant of process `process_name` (domain id and name filled in).
   transport::ParticipantConfig participant(const std::string& process_name) const;
   /// The process named `name`, or nullptr.
+  /// The process with role: plant (its end ends the run); empty if none says so.
+  std::string plant_name() const;
   const ProcessConfig* process(const std::string& name) const;
   /// Control period [s].
   double period_s() const { return scenario.sim.period_s(); }

@@ -18,6 +18,9 @@ inline constexpr const char* kRigIdEnvironment = "HIL_RIG_ID";
 std::uint64_t new_rig_id();
 /// 16 lower-case hex digits.
 std::string rig_id_text(std::uint64_t id);
+/// Whether two RigStatus rig ids are of one launch: equal, or either 0 (a
+/// process started by hand belongs to whichever rig it joins).
+constexpr bool same_launch(std::uint64_t a, std::uint64_t b) noexcept { return a == 0 || b == 0 || a == b; }
 /// HIL_RIG_ID of this process, 0 when unset. @throws ConfigError when set but not 1–16 hex digits
 std::uint64_t rig_id_from_environment();
 

@@ -83,21 +83,28 @@ class ReceiptTracker {
 };
 
 /// When an observer publishes its receipts (its RigStatus' received_frames):
-/// at once when a stopping process asks, then at each growth while processes
-/// are stopping, kMinInterval_ns apart at most, so that a stopping writer
-/// learns of a repaired tail without a status per sample. The rule of every
-/// observer (hil record through ServiceRuntime, the launcher's RunCollector).
+/// at once when a stopping process asks, then at each growth for
+/// kAnswerWindow_ns after the last ask (longer than a stopping process's
+/// budget), kMinInterval_ns apart at most, so that a stopping writer learns
+/// of a repaired tail without a status per sample, and a process that
+/// stopped mid-run (and restarted) does not leave the observer publishing
+/// at 100 Hz for the rest of the run. The rule of every observer (hil
+/// record through ServiceRuntime, the launcher's RunCollector).
 class ReceiptAnswers {
  public:
   static constexpr std::int64_t kMinInterval_ns = 10'000'000;
+  static constexpr std::int64_t kAnswerWindow_ns = 3'000'000'000;
 
   /// Whether to publish now. `asked`: a stopping process asked since the
-  /// last call; `receipts_now()`: the current receipts (called only when
-  /// processes are stopping).
+  /// last call; `receipts_now()`: the current receipts (called only within
+  /// the answer window).
   template <class ReceiptsNow>
   bool due(bool asked, std::int64_t now_ns, ReceiptsNow&& receipts_now) {
-    wanted_ = wanted_ || asked;
-    return asked || (wanted_ && now_ns - published_ns_ >= kMinInterval_ns && receipts_now() != published_);
+    if (asked) {
+      wanted_until_ns_ = now_ns + kAnswerWindow_ns;
+      return true;
+    }
+    return now_ns < wanted_until_ns_ && now_ns - published_ns_ >= kMinInterval_ns && receipts_now() != published_;
   }
   /// The receipts just published, and when.
   void published(const FrameCounts& receipts, std::int64_t now_ns) noexcept {
@@ -106,7 +113,7 @@ class ReceiptAnswers {
   }
 
  private:
-  bool wanted_ = false;  ///< a process is stopping: answer growth too
+  std::int64_t wanted_until_ns_ = std::numeric_limits<std::int64_t>::min();  ///< growth is answered until then
   FrameCounts published_{};
   std::int64_t published_ns_ = 0;
 };
@@ -128,6 +135,13 @@ class PeerTable {
   bool is_member(const transport::GuidPrefix& prefix) const { return members_.count(prefix) > 0; }
   /// How many of `readers` belong to members.
   std::int32_t member_readers(const std::vector<transport::Guid>& readers) const;
+
+  /// Whether `process` last reported itself running (RUNNING or DEGRADED).
+  bool ready(const std::string& process) const;
+  /// The observers that last reported themselves running.
+  std::vector<std::string> ready_observers() const;
+  /// "<process>@<rig id>" of every RigStatus of another launch seen.
+  const std::set<std::string>& foreign() const noexcept { return foreign_; }
 
   struct Missing {
     std::string observer;
@@ -154,6 +168,7 @@ class PeerTable {
   std::uint64_t own_rig_id_;
   std::map<std::string, Peer> peers_;
   std::set<transport::GuidPrefix> members_;
+  std::set<std::string> foreign_;
 };
 
 }  // namespace hil::rig

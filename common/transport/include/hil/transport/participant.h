@@ -100,13 +100,13 @@ enum class StartMode : std::uint8_t {
   enabled,   ///< at once (the default)
   /// Not yet: create its readers and writers, then Participant::enable().
   /// No remote participant is discovered before, so a DiscoveryObserver
-  /// given to enable() sees every one, and every type is registered before
-  /// Fast DDS's discovery threads run (types.h).
+  /// given to enable() sees every one. (In either mode every rig type is
+  /// registered before the participant exists: types.h.)
   disabled,
 };
 
 namespace detail {
-class DiscoveryListener;  // participant.cpp
+class DiscoveryListener;  // src/discovery_listener.h
 
 /// What a Participant and its endpoints share; deletes the DDS entities when
 /// the last owner goes.
