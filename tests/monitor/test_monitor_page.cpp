@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 
+#include "prerequisite.h"
 #include "rig_fixture.h"
 
 namespace hil::monitor::test {
@@ -24,11 +25,10 @@ std::string served_url(const std::string& log) {
 
 TEST(MonitorPage, TablesAndChartsUpdate) {
   const fs::path web = src("tools/web/node_modules");
-  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "no /usr/bin/chromium (apt-get install chromium)";
-  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no node (apt-get install nodejs)";
-  if (!fs::exists(web / "playwright-core") || !fs::exists(web / "uplot")) {
-    GTEST_SKIP() << "tools/web's npm packages are not installed (run tools/web/install.sh)";
-  }
+  HIL_REQUIRE_PREREQUISITE(fs::exists("/usr/bin/chromium"), "no /usr/bin/chromium (apt-get install chromium)");
+  HIL_REQUIRE_PREREQUISITE(std::system("node --version > /dev/null 2>&1") == 0, "no node (apt-get install nodejs)");
+  HIL_REQUIRE_PREREQUISITE(fs::exists(web / "playwright-core") && fs::exists(web / "uplot"),
+                           "tools/web's npm packages are not installed (run tools/web/install.sh)");
   constexpr std::uint32_t kDomain = 174;
   const fs::path dir = test_dir("page");
   {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <thread>
 
+#include "prerequisite.h"
 #include "hil/recording/cdr.h"
 #include "hil/recording/mcap.h"
 #include "hil/recording/recorder.h"
@@ -150,8 +151,9 @@ TEST(RecordDds, EveryTypeRecordedAndReadBackByNode) {
     write_file(dir / "expected.json", expected.dump());
   }
   EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
-  if (const auto why = node_unavailable(); !why.empty()) {
-    GTEST_SKIP() << "MCAP read-back by the Node.js readers skipped: " << why;
+  {
+    const auto why = node_unavailable();
+    HIL_REQUIRE_PREREQUISITE(why.empty(), "MCAP read-back by the Node.js readers skipped: " + why);
   }
   std::string out;
   EXPECT_EQ(check_mcap(dir / "every.mcap", dir / "expected.json", dir / "node.log", out), 0) << out;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "prerequisite.h"
 #include "hil/recording/info.h"
 #include "hil/recording/session.h"
 #include "hil/recording/types.h"
@@ -145,8 +146,9 @@ TEST(RigSession, LockstepRecordExportsRunCsvAndMcap) {
   SessionReader r(run.session.string());
   write_file(dir / "expected.json", expected_from_sqlite(r).dump());
   EXPECT_TRUE(transport::fastdds_shm_files_of_this_process().empty());
-  if (const auto why = node_unavailable(); !why.empty()) {
-    GTEST_SKIP() << "MCAP read-back by the Node.js readers skipped: " << why;
+  {
+    const auto why = node_unavailable();
+    HIL_REQUIRE_PREREQUISITE(why.empty(), "MCAP read-back by the Node.js readers skipped: " + why);
   }
   std::string out;
   EXPECT_EQ(check_mcap(dir / "rig.mcap", dir / "expected.json", dir / "node.log", out), 0) << out;

@@ -24,6 +24,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "prerequisite.h"
 #include "test_util.h"
 
 extern char** environ;
@@ -195,10 +196,9 @@ TEST_F(Profiles, DiscoveryServerClient) {
               eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT);
     EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers.size(), 1U);
   }
-  if (!on_path("fast-discovery-server")) {
-    GTEST_SKIP() << "fast-discovery-server not on PATH (Debian package fastdds-tools); "
-                    "discovery_server.xml only checked for loading";
-  }
+  HIL_REQUIRE_PREREQUISITE(on_path("fast-discovery-server"),
+                           "fast-discovery-server not on PATH (Debian package fastdds-tools); "
+                           "discovery_server.xml only checked for loading");
   const int port = 21811;  // not the default 11811: no clash with a real rig on this host
   DiscoveryServerProcess server(port);
   ASSERT_TRUE(server.running()) << "fast-discovery-server did not start";
