@@ -11,19 +11,14 @@ Percentiles exact_percentiles(std::vector<std::int64_t>& v) {
   Percentiles p;
   p.count = v.size();
   if (v.empty()) return p;
-  const auto rank = [&](double q) { return static_cast<std::size_t>(nearest_rank(q, v.size()) - 1); };
   double sum = 0.0;
   std::int64_t mx = v.front();
   for (const auto x : v) {
     sum += static_cast<double>(x);
     mx = std::max(mx, x);
   }
-  const auto i50 = rank(0.50);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i50), v.end());
-  p.p50_ns = v[i50];
-  const auto i99 = rank(0.99);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i99), v.end());
-  p.p99_ns = v[i99];
+  p.p50_ns = percentile(v, 0.50);
+  p.p99_ns = percentile(v, 0.99);
   p.max_ns = mx;
   p.mean_ns = sum / static_cast<double>(v.size());
   return p;

@@ -187,6 +187,8 @@ struct Monitor::Impl final : public transport::DiscoveryObserver {
   double lease_s() const;
   void on_sample(std::size_t idx, const transport::SampleMeta& m, std::uint64_t frame_seq);
   void add_point(const char* name, double t, double v, bool always);
+  /// The rig's period [s], else the one estimated from plant_truth (1 ms until then).
+  double period_s() const;
   double time_of(std::uint64_t seq) const;
   void sample_liveliness();
   void sampler_loop();

@@ -3,13 +3,14 @@
 
 namespace hil::monitor {
 
-double Monitor::Impl::time_of(std::uint64_t seq) const {
-  const double period = opt.rig ? opt.rig->period_s() : (est_period_s > 0 ? est_period_s : 1e-3);
-  return static_cast<double>(seq) * period;
+double Monitor::Impl::period_s() const {
+  return opt.rig ? opt.rig->period_s() : (est_period_s > 0 ? est_period_s : 1e-3);
 }
 
+double Monitor::Impl::time_of(std::uint64_t seq) const { return static_cast<double>(seq) * period_s(); }
+
 void Monitor::Impl::add_point(const char* name, double t, double v, bool always) {
-  const double period = opt.rig ? opt.rig->period_s() : (est_period_s > 0 ? est_period_s : 1e-3);
+  const double period = period_s();
   const double spacing = opt.signal_window_s / static_cast<double>(std::max<std::size_t>(opt.signal_points, 2));
   auto& s = series[name].points;
   if (!always && !s.empty() && t > s.back()[0] && t - s.back()[0] < spacing - 0.5 * period) return;

@@ -139,11 +139,10 @@ void CpuWatchdog::run() {
     std::vector<ThreadCpu> after = read_threads();
     const auto t1 = Clock::now();
     const auto elapsed = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
-    // The largest share of any real-time thread, for the report.
+    // Every real-time thread's share: the largest for the report, those over the budget demoted.
     for (const auto& o : overruns(before, after, elapsed, 0.0, self)) {
       if (o.share > max_share_.load(std::memory_order_relaxed)) max_share_.store(o.share, std::memory_order_relaxed);
-    }
-    for (const auto& o : overruns(before, after, elapsed, options_.max_share, self)) {
+      if (o.share <= options_.max_share) continue;
       sched_param normal{};
       const bool demoted = ::sched_setscheduler(o.thread.tid, SCHED_OTHER, &normal) == 0;
       const int error = errno;
