@@ -6,13 +6,15 @@
 //   fixed          publishes the scenario's controller.gains once
 //                  (TRANSIENT_LOCAL: a late joiner gets it too).
 //   passive / open_loop  no gains in play: publishes nothing.
-// In every mode it stays up until the rig shuts down. Its inputs pass the
-// frame window (timing.frame_window, hil::rig::offer_input) as the
-// controllers' do: a sample of a frame far ahead is rejected, counted per
-// reason on Health and logged, and cannot make the genuine ones stale.
+// In every mode it stays up until the rig shuts down. The frame join, the
+// frame window (a sample of a frame far ahead is rejected, counted per
+// reason on Health and logged, and cannot make the genuine ones stale), the
+// loop and its report: hil::rig::ControllerShell, as for the controllers,
+// without a gains input (the tuner makes them).
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <optional>
 
 #include "hil/rig/rig.h"
 #include "hil/sim/tuner_loading.h"
@@ -26,12 +28,14 @@ namespace tr = hil::transport;
 
 class TunerService {
  public:
-  explicit TunerService(ServiceRuntime& rt)
+  TunerService(ServiceRuntime& rt, const hil::rig::InjectedDelay& delay)
       : rt_(rt),
+        delay_(delay),
+        shell_(rt, hil::rig::GainsInput::none),
         gains_w_(rt.writer<Topic::gains>()),
-        state_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)),
-        demand_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)),
-        command_(static_cast<std::uint64_t>(rt.rig().timing.frame_window)) {
+        state_(shell_.frame_window()),
+        demand_(shell_.frame_window()),
+        command_(shell_.frame_window()) {
     const auto& c = rt.scenario().controller;
     if (c.uses_tuner()) {
       tuner_ = std::make_unique<hil::fuzzy::TunerStage>(hil::sim::make_tuner_stage(c.tuner, c.mode));
@@ -39,16 +43,26 @@ class TunerService {
       state_r_ = &rt.reader<Topic::plant_state>();
       demand_r_ = &rt.reader<Topic::force_demand>();
       command_r_ = &rt.reader<Topic::valve_command>();
-      waiter_.add(*state_r_);
-      waiter_.add(*demand_r_);
-      waiter_.add(*command_r_);
+      shell_.waiter().add(*state_r_);
+      shell_.waiter().add(*demand_r_);
+      shell_.waiter().add(*command_r_);
     }
-    rt_.watch_commands(waiter_);
     rt_.on_report([this] { report(); });
   }
 
   int run() {
-    rt_.announce_ready();
+    return shell_.run([this] { take_inputs(); },
+                      [this]() -> std::optional<std::uint64_t> {
+                        if (!tuner_ || !hil::rig::aligned(shell_.join(), state_, demand_, command_)) {
+                          return std::nullopt;
+                        }
+                        return state_.seq();
+                      },
+                      [this] { step(); }, [this] { publish_fixed_gains(); });
+  }
+
+ private:
+  void publish_fixed_gains() {
     const auto& c = rt_.scenario().controller;
     if (c.mode == hil::config::ControllerMode::fixed) {
       hil::Gains g = c.gains;
@@ -61,78 +75,51 @@ class TunerService {
     } else if (!tuner_) {
       spdlog::info("controller mode {}: no gains in play", hil::config::to_string(c.mode));
     }
-    rt_.enter_realtime();
-    while (rt_.running()) {
-      if (tuner_) {
-        take_inputs();
-        if (hil::rig::aligned(join_, state_, demand_, command_)) {
-          step();
-          rt_.housekeeping();
-          continue;
-        }
-      }
-      waiter_.wait(std::chrono::milliseconds(100));
-      rt_.housekeeping();
-    }
-    return 0;
   }
 
- private:
   void take_inputs() noexcept {
+    if (!tuner_) return;
     while (state_r_->take(state_idl_)) {
       tr::from_idl(state_idl_, state_in_);
-      hil::rig::offer_input(state_, state_in_, cursor_, join_, reject_, "plant_state", rt_.stats());
+      shell_.offer(state_, state_in_, reject_, "plant_state");
     }
     while (demand_r_->take(demand_idl_)) {
       tr::from_idl(demand_idl_, demand_in_);
-      hil::rig::offer_input(demand_, demand_in_, cursor_, join_, reject_, "force_demand", rt_.stats());
+      shell_.offer(demand_, demand_in_, reject_, "force_demand");
     }
     while (command_r_->take(command_idl_)) {
       tr::from_idl(command_idl_, command_in_);
-      hil::rig::offer_input(command_, command_in_, cursor_, join_, reject_, "valve_command", rt_.stats());
+      shell_.offer(command_, command_in_, reject_, "valve_command");
     }
-    auto& st = rt_.stats();
-    st.stale_inputs = join_.stale;
-    st.skipped_frames = join_.skipped;
   }
 
   void step() noexcept {
     const std::int64_t t0 = hil::rig::monotonic_ns();
-    const hil::Gains g = tuner_->update(state_.front(), demand_.front(), command_.front());
+    const hil::PlantState& s = state_.front();
+    const std::uint64_t k = s.stamp.frame_seq;
+    const hil::Gains g = tuner_->update(s, demand_.front(), command_.front());
+    shell_.note_rejection(reject_, hil::rig::check_state(s), k, s.reject_mask);
     tr::to_idl(g, gains_idl_);
-    gains_w_.write(gains_idl_);
-    auto& st = rt_.stats();
-    st.reject(hil::rig::check_state(state_.front()));
-    ++st.cycles;
-    st.last = state_.front().stamp;
-    st.compute.record(hil::rig::monotonic_ns() - t0);
-    cursor_.done(state_.seq());
+    shell_.publish(gains_w_, gains_idl_, k, s.stamp, t0, delay_);
     hil::rig::pop_fronts(state_, demand_, command_);
   }
 
   void report() {
-    hil::rig::warn_new_rejections(reject_, "nothing");
+    hil::rig::warn_new_rejections(reject_, "gains");
     if (tuner_ && tuner_->tuner().rejected_count() != reported_rejects_) {
       reported_rejects_ = tuner_->tuner().rejected_count();
       spdlog::warn("tuner held its gains on {} non-finite input/output(s) in total", reported_rejects_);
     }
-    if (join_.stale != reported_stale_ || join_.skipped != reported_skipped_) {
-      spdlog::warn("inputs: {} stale (older than expected, dropped), {} frames skipped (totals)", join_.stale,
-                   join_.skipped);
-      reported_stale_ = join_.stale;
-      reported_skipped_ = join_.skipped;
-    }
   }
 
   ServiceRuntime& rt_;
+  const hil::rig::InjectedDelay& delay_;
+  hil::rig::ControllerShell shell_;
   tr::Writer<hil_idl::Gains>& gains_w_;
   std::unique_ptr<hil::fuzzy::TunerStage> tuner_;
   tr::Reader<hil_idl::PlantState>* state_r_ = nullptr;
   tr::Reader<hil_idl::ForceDemand>* demand_r_ = nullptr;
   tr::Reader<hil_idl::ValveCommand>* command_r_ = nullptr;
-  tr::Waiter waiter_;
-  hil::rig::FrameCursor cursor_;
-  hil::rig::JoinCounters join_;
   hil::rig::InputQueue<hil::PlantState> state_;
   hil::rig::InputQueue<hil::ForceDemand> demand_;
   hil::rig::InputQueue<hil::ValveCommand> command_;
@@ -145,8 +132,6 @@ class TunerService {
   hil_idl::Gains gains_idl_;
   hil::rig::RejectLog reject_{"plant_state"};
   std::uint64_t reported_rejects_ = 0;
-  std::uint64_t reported_stale_ = 0;
-  std::uint64_t reported_skipped_ = 0;
 };
 
 }  // namespace
@@ -155,5 +140,7 @@ int main(int argc, char** argv) {
   ServiceRuntime rt(hil::rig::Role::tuner,
                     "hil-tuner: plant state + force demand + valve command -> gains (type-2 / type-1 fuzzy "
                     "tuner), or the fixed gains once");
-  return rt.main(argc, argv, [](ServiceRuntime& r) { return TunerService(r).run(); });
+  hil::rig::InjectedDelay delay;
+  delay.add_options(rt.cli());
+  return rt.main(argc, argv, [&](ServiceRuntime& r) { return TunerService(r, delay).run(); });
 }

@@ -1,14 +1,17 @@
 #pragma once
 /// @file controller_shell.h
-/// What the force and the valve controller services share, so that each is
-/// only its own inputs and its own step (ros2_control's split: the shell is
-/// the controller manager's part, the step is the controller):
+/// What the loop's services (the force and the valve controller, the tuner)
+/// share, so that each is only its own inputs and its own step (ros2_control's
+/// split: the shell is the controller manager's part, the step is the
+/// controller):
 ///
-///  - the gains in force: a GainGuard (refuses non-Hurwitz or non-finite
-///    sets) fed by hil/gains through a GainsInbox, applied per frame k to
-///    every set stamped before k, exactly as hil sim's ControlStack does;
-///  - in lockstep with a tuner (type1/type2), the GainsGate: step k waits
-///    (at most timing.gains_timeout_s) for the set the tuner made at k-1;
+///  - for the controllers (GainsInput::read), the gains in force: a GainGuard
+///    (refuses non-Hurwitz or non-finite sets) fed by hil/gains through a
+///    GainsInbox, applied per frame k to every set stamped before k, exactly
+///    as hil sim's ControlStack does; in lockstep with a tuner (type1/type2),
+///    the GainsGate: step k waits (at most timing.gains_timeout_s) for the set
+///    the tuner made at k-1. The tuner makes the gains and reads none
+///    (GainsInput::none);
 ///  - the frame-join bookkeeping (FrameCursor, JoinCounters) into the
 ///    process's CycleStats, and where every input enters: offer() (the
 ///    frame window of timing.frame_window, a rejection counted per reason);
@@ -21,6 +24,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "hil/control/gains.h"
@@ -49,10 +53,15 @@ void offer_input(InputQueue<Sig, N>& queue, const Sig& v, const FrameCursor& cur
   stats.reject(fault);
 }
 
+/// Whether a loop service reads hil/gains: the controllers do; the tuner,
+/// which publishes them, does not.
+enum class GainsInput { read, none };
+
 class ControllerShell {
  public:
-  /// Creates the gains reader, watches it and rig_command, registers the report.
-  explicit ControllerShell(ServiceRuntime& rt);
+  /// Creates the gains reader (GainsInput::read), watches it and
+  /// rig_command, registers the report.
+  explicit ControllerShell(ServiceRuntime& rt, GainsInput gains = GainsInput::read);
   ControllerShell(const ControllerShell&) = delete;
   ControllerShell& operator=(const ControllerShell&) = delete;
 
@@ -107,10 +116,14 @@ class ControllerShell {
   /// @param take_inputs  () -> void: take every new sample of the service's readers
   /// @param ready_frame  () -> std::optional<std::uint64_t>: frame k when all its inputs are in
   /// @param step         () -> void: compute and publish frame k
+  /// @param on_ready     once every endpoint has matched, before the loop (the
+  ///                     tuner's fixed gains); not on the real-time path
   /// @return the process's exit code (0)
   template <class TakeInputs, class ReadyFrame, class Step>
-  int run(TakeInputs&& take_inputs, ReadyFrame&& ready_frame, Step&& step) {
+  int run(TakeInputs&& take_inputs, ReadyFrame&& ready_frame, Step&& step,
+          const std::function<void()>& on_ready = {}) {
     rt_.announce_ready();
+    if (on_ready) on_ready();
     rt_.enter_realtime();
     while (rt_.running()) {
       take_gains();
@@ -143,7 +156,7 @@ class ControllerShell {
   hil::control::GainGuard guard_;
   GainsInbox inbox_;
   GainsGate gate_;
-  transport::Reader<hil_idl::Gains>& gains_r_;
+  transport::Reader<hil_idl::Gains>* gains_r_;  ///< null with GainsInput::none
   transport::Waiter waiter_;
   FrameCursor cursor_;
   JoinCounters join_;
