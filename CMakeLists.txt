@@ -65,7 +65,7 @@ include(HilChildren)
 # Source directories in dependency order. Each owns its CMakeLists.txt.
 set(HIL_SUBDIRS
   common/core common/daq common/road common/model common/ingest common/metrics common/control common/fuzzy
-  common/config common/sim common/app idl common/transport common/rig common/monitor common/recording
+  common/config common/run common/sim common/app idl common/transport common/rig common/monitor common/recording
   services tools tests bench)
 # Directories to leave out of this build tree (development only: e.g. while a
 # sibling library is mid-edit), as a ;-list: -DHIL_EXCLUDE="common/metrics".

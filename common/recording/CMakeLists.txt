@@ -17,5 +17,5 @@ hil_target_defaults(hil_recording)
 target_include_directories(hil_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(hil_recording PRIVATE HIL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hil_recording
-  PUBLIC hil_rig hil_transport hil_sim hil_control nlohmann_json::nlohmann_json yaml-cpp
+  PUBLIC hil_rig hil_transport hil_sim hil_run hil_control nlohmann_json::nlohmann_json yaml-cpp
   PRIVATE SQLite::SQLite3 spdlog::spdlog Threads::Threads)

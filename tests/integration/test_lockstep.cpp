@@ -35,9 +35,9 @@ class Lockstep : public RigProcessTest {
     ASSERT_EQ(rig.step_count(), 1500U);
 
     const std::string rig_csv = dir_ + "/rig.csv";
-    std::vector<sim::RunRow> rows;
+    std::vector<run::RunRow> rows;
     RunRecorder recorder(rig.scenario, rig_csv);
-    RunCollector collector(rig, [&](const sim::RunRow& r) {
+    RunCollector collector(rig, [&](const run::RunRow& r) {
       recorder.add(r);
       rows.push_back(r);
     });
@@ -72,22 +72,22 @@ class Lockstep : public RigProcessTest {
     EXPECT_TRUE(a == b) << "rig CSV " << rig_csv << " differs from hil sim's " << sim_csv;
 
     // In-process Simulator: every value of every row, bit for bit.
-    std::vector<sim::RunRow> ref;
+    std::vector<run::RunRow> ref;
     sim::Simulator simulator(rig.scenario);
-    simulator.run([&](const sim::RunRow& r) { ref.push_back(r); });
+    simulator.run([&](const run::RunRow& r) { ref.push_back(r); });
     ASSERT_EQ(rows.size(), ref.size());
     std::size_t first_bad = rows.size();
     for (std::size_t k = 0; k < rows.size() && first_bad == rows.size(); ++k) {
-      const auto x = sim::row_values(rows[k]);
-      const auto y = sim::row_values(ref[k]);
+      const auto x = run::row_values(rows[k]);
+      const auto y = run::row_values(ref[k]);
       if (std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) != 0) first_bad = k;
     }
     if (first_bad < rows.size()) {
-      const auto x = sim::row_values(rows[first_bad]);
-      const auto y = sim::row_values(ref[first_bad]);
+      const auto x = run::row_values(rows[first_bad]);
+      const auto y = run::row_values(ref[first_bad]);
       for (std::size_t c = 0; c < x.size(); ++c) {
         if (std::memcmp(&x[c], &y[c], sizeof(double)) != 0) {
-          ADD_FAILURE() << "row " << first_bad << " column " << sim::kRunColumns[c] << ": rig " << x[c] << " sim "
+          ADD_FAILURE() << "row " << first_bad << " column " << run::kRunColumns[c] << ": rig " << x[c] << " sim "
                         << y[c];
           break;
         }

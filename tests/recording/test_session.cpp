@@ -26,7 +26,7 @@
 #include "hil/recording/run_join.h"
 #include "hil/recording/session.h"
 #include "hil/recording/types.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 #include "hil/transport/convert.h"
 #include "samples.h"
 #include "test_support.h"
@@ -571,8 +571,8 @@ TEST(RunJoin, RowsPerFrameWithTheGainsRule) {
   EXPECT_TRUE(params.tuned);
   EXPECT_EQ(params.expected_rows, 4U);
   EXPECT_EQ(params.initial.lambda1, 25.0);
-  std::vector<sim::RunRow> rows;
-  const auto counts = join_run(r, params, [&](const sim::RunRow& row) { rows.push_back(row); });
+  std::vector<run::RunRow> rows;
+  const auto counts = join_run(r, params, [&](const run::RunRow& row) { rows.push_back(row); });
   EXPECT_EQ(counts.rows, 3U);
   EXPECT_EQ(counts.incomplete, 1U);
   EXPECT_EQ(counts.gains_sets, 4U);
@@ -592,13 +592,13 @@ TEST(RunJoin, RowsPerFrameWithTheGainsRule) {
   initial.phi_force = 1;
   initial.eps_valve = 1e5;
   initial.phi_valve = 500;
-  const auto expect0 = sim::make_row(transport::from_idl(plant_truth(0)), transport::from_idl(plant_state(0)),
+  const auto expect0 = run::make_row(transport::from_idl(plant_truth(0)), transport::from_idl(plant_state(0)),
                                      transport::from_idl(force_demand(0)), transport::from_idl(valve_command(0)),
                                      initial);
-  const auto a = sim::row_values(rows[0]);
-  const auto b = sim::row_values(expect0);
+  const auto a = run::row_values(rows[0]);
+  const auto b = run::row_values(expect0);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i]), std::bit_cast<std::uint64_t>(b[i])) << sim::kRunColumns[i];
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i]), std::bit_cast<std::uint64_t>(b[i])) << run::kRunColumns[i];
   }
   fs::remove_all(dir);
 }

@@ -13,7 +13,7 @@
 #include "hil/ingest/ingest.h"
 #include "hil/sim/control_stack.h"
 #include "hil/sim/plant_step.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 #include "hil/sim/safe_state.h"
 #include "hil/sim/simulator.h"
 
@@ -61,8 +61,8 @@ TEST(PlantStep, FreshCommandsReproduceTheSimulator) {
   config::Scenario sc = config::load_scenario(std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml",
                                               {"duration=0.3"});
   Simulator simulator(sc);
-  std::vector<RunRow> ref;
-  simulator.run([&](const RunRow& r) { ref.push_back(r); });
+  std::vector<run::RunRow> ref;
+  simulator.run([&](const run::RunRow& r) { ref.push_back(r); });
 
   PlantStep plant(sc, SafeStateConfig{});
   ingest::Ingest ingest(sc.ingest);
@@ -77,12 +77,12 @@ TEST(PlantStep, FreshCommandsReproduceTheSimulator) {
     plant.sample(k, std::llround(t * 1e9), truth, road, frame);
     const PlantState state = ingest.process(frame);
     const ControlOutput out = stack.step(state);
-    const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
-    const auto x = row_values(row);
-    const auto y = row_values(ref[k]);
+    const run::RunRow row = run::make_row(truth, state, out.demand, out.command, out.gains_used);
+    const auto x = run::row_values(row);
+    const auto y = run::row_values(ref[k]);
     for (std::size_t c = 0; c < x.size(); ++c) {
       ASSERT_EQ(std::memcmp(&x[c], &y[c], sizeof(double)), 0)
-          << "step " << k << " column " << kRunColumns[c] << ": " << x[c] << " vs " << y[c];
+          << "step " << k << " column " << run::kRunColumns[c] << ": " << x[c] << " vs " << y[c];
     }
     EXPECT_EQ(road.z_r_m, truth.z_r_m);
     plant.advance(true, out.command.i_sv_m, out.command.bypass_cmd);

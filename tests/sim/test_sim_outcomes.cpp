@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "hil/config/scenario.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 #include "hil/sim/simulator.h"
 
 namespace hil::sim {
@@ -15,8 +15,8 @@ namespace {
 
 std::string scenario(const char* name) { return std::string(HIL_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml"; }
 
-bool all_finite(const RunRow& r) {
-  for (double v : row_values(r)) {
+bool all_finite(const run::RunRow& r) {
+  for (double v : run::row_values(r)) {
     if (!std::isfinite(v)) return false;
   }
   return true;
@@ -31,8 +31,8 @@ const std::vector<std::string> kDiverging{"vehicle.k_t=1e9", "vehicle.m_u=1e-3",
 TEST(SimOutcome, DivergenceStopsAtTheFirstNonFiniteStateNamingStepTimeAndComponent) {
   const auto sc = config::load_scenario(scenario("paper_road1"), kDiverging);
   Simulator sim(sc);
-  std::vector<RunRow> rows;
-  const SimResult r = sim.run([&](const RunRow& row) { rows.push_back(row); });
+  std::vector<run::RunRow> rows;
+  const SimResult r = sim.run([&](const run::RunRow& row) { rows.push_back(row); });
   ASSERT_EQ(r.outcome, SimOutcome::diverged) << r.error;
   EXPECT_EQ(r.steps, rows.size());
   EXPECT_EQ(r.steps_expected, 2000U);
@@ -61,9 +61,9 @@ bool stop_after_100_polls() { return ++g_polls > 100; }
 TEST(SimOutcome, AStopRequestEndsTheRunBeforeTheNextControlStep) {
   const auto sc = config::load_scenario(scenario("paper_road1"), {"duration=10"});
   Simulator sim(sc);
-  std::vector<RunRow> rows;
+  std::vector<run::RunRow> rows;
   g_polls = 0;
-  const SimResult r = sim.run([&](const RunRow& row) { rows.push_back(row); }, {}, &stop_after_100_polls);
+  const SimResult r = sim.run([&](const run::RunRow& row) { rows.push_back(row); }, {}, &stop_after_100_polls);
   EXPECT_EQ(r.outcome, SimOutcome::interrupted);
   EXPECT_EQ(rows.size(), 100U) << "polled before every step: the 101st poll stops before step 100";
   EXPECT_EQ(r.steps, 100U);

@@ -9,7 +9,7 @@
 
 #include "hil/config/scenario.h"
 #include "hil/model/quarter_car_plant.h"
-#include "hil/sim/run_csv.h"
+#include "hil/run/run_csv.h"
 #include "hil/sim/simulator.h"
 
 namespace hil::sim {
@@ -26,8 +26,8 @@ fs::path temp(const std::string& name) {
 TEST(Simulator, PassiveRunEqualsDrivingThePlantDirectly) {
   const auto sc = config::load_scenario(scenario("paper_road1"), {"controller.mode=passive", "duration=2"});
   Simulator sim(sc);
-  std::vector<RunRow> rows;
-  sim.run([&](const RunRow& r) { rows.push_back(r); });
+  std::vector<run::RunRow> rows;
+  sim.run([&](const run::RunRow& r) { rows.push_back(r); });
   ASSERT_EQ(rows.size(), 2000u);
 
   const auto road = road::make_road(sc.road);
@@ -51,8 +51,8 @@ TEST(Simulator, OpenLoopDrivesTheValveFromTheTable) {
   const auto sc = config::load_scenario(
       scenario("bump"), {"controller.mode=open_loop", "controller.open_loop.file=" + table.string(), "duration=2"});
   Simulator sim(sc);
-  std::vector<RunRow> rows;
-  sim.run([&](const RunRow& r) { rows.push_back(r); });
+  std::vector<run::RunRow> rows;
+  sim.run([&](const run::RunRow& r) { rows.push_back(r); });
   fs::remove(table);
   // The command column is the table, linearly interpolated (second method: by hand).
   EXPECT_NEAR(rows[250].i_sv_m, 1e-4, 1e-18);
@@ -72,17 +72,17 @@ TEST(Simulator, OpenLoopDrivesTheValveFromTheTable) {
 TEST(Simulator, RunCsvHasTheDesignHeaderAndRoundTripsExactly) {
   const auto sc = config::load_scenario(scenario("paper_road1"), {"duration=0.5"});
   const auto path = temp("run.csv");
-  std::vector<RunRow> rows;
+  std::vector<run::RunRow> rows;
   {
-    RunCsvWriter w(path.string());
+    run::RunCsvWriter w(path.string());
     Simulator sim(sc);
-    sim.run([&](const RunRow& r) {
+    sim.run([&](const run::RunRow& r) {
       rows.push_back(r);
       w.write(r);
     });
     w.close();
   }
-  const CsvTable t = read_csv(path.string());
+  const run::CsvTable t = run::read_csv(path.string());
   fs::remove(path);
   const std::vector<std::string> design = {"t", "z_r", "z_s", "dz_s", "ddz_s", "z_u", "dz_u", "ddz_u",
                                            "f_a", "f_d", "x_sp", "i_sv", "s", "s_f", "lambda1", "lambda2",
@@ -90,8 +90,8 @@ TEST(Simulator, RunCsvHasTheDesignHeaderAndRoundTripsExactly) {
   for (std::size_t i = 0; i < design.size(); ++i) EXPECT_EQ(t.columns[i], design[i]);
   ASSERT_EQ(t.rows.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    const auto v = row_values(rows[k]);
-    for (std::size_t c = 0; c < kRunColumnCount; ++c) ASSERT_EQ(t.rows[k][c], v[c]) << k << "," << c;
+    const auto v = run::row_values(rows[k]);
+    for (std::size_t c = 0; c < run::kRunColumnCount; ++c) ASSERT_EQ(t.rows[k][c], v[c]) << k << "," << c;
   }
 }
 
@@ -102,9 +102,9 @@ TEST(Simulator, CommandDelayShiftsTheAppliedCommandByWholePeriods) {
                                          "controller.open_loop.file=" + table.string(), "duration=0.2"};
   auto with_delay = base;
   with_delay.push_back("sim.command_delay_steps=3");
-  std::vector<RunRow> a, b;
-  Simulator(config::load_scenario(scenario("bump"), base)).run([&](const RunRow& r) { a.push_back(r); });
-  Simulator(config::load_scenario(scenario("bump"), with_delay)).run([&](const RunRow& r) { b.push_back(r); });
+  std::vector<run::RunRow> a, b;
+  Simulator(config::load_scenario(scenario("bump"), base)).run([&](const run::RunRow& r) { a.push_back(r); });
+  Simulator(config::load_scenario(scenario("bump"), with_delay)).run([&](const run::RunRow& r) { b.push_back(r); });
   fs::remove(table);
   // With a constant command from t = 0, a 3-step delay is a 3-step time shift
   // of the spool (to rounding: sub-steps come from absolute times, whose last
@@ -118,8 +118,8 @@ TEST(Simulator, FixedCascadeRunsEveryRoadWithoutNanAndWithinTheForceLimit) {
     const auto sc = config::load_scenario(scenario(name), {"duration=3"});
     Simulator sim(sc);
     const double limit = sc.plant.actuator.force_limit_n();
-    sim.run([&](const RunRow& r) {
-      for (double v : row_values(r)) ASSERT_TRUE(std::isfinite(v)) << name << " t=" << r.t_s;
+    sim.run([&](const run::RunRow& r) {
+      for (double v : run::row_values(r)) ASSERT_TRUE(std::isfinite(v)) << name << " t=" << r.t_s;
       ASSERT_LE(std::abs(r.f_a_n), limit) << name;
     });
   }

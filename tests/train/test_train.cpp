@@ -149,7 +149,7 @@ TEST(OnlineStep, EveryPublishedGainSetIsHurwitz) {
   train::Condition c = bump_case();
   c.duration_s = 3.0;
   std::size_t rows = 0, bad = 0;
-  const auto f = train::run(train::make_scenario(c, ctl), [&](const sim::RunRow& r) {
+  const auto f = train::run(train::make_scenario(c, ctl), [&](const run::RunRow& r) {
     Gains g = train::tuner_base_gains();
     g.lambda1 = r.lambda1;
     g.lambda2 = r.lambda2;

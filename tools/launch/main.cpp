@@ -37,7 +37,7 @@
 #include "hil/app/exit_deadline.h"
 #include "hil/rig/rig.h"
 #include "hil/rig/rig_identity.h"
-#include "hil/sim/report.h"
+#include "hil/run/report.h"
 #include "hil/transport/shm_sweep.h"
 #include "observer.h"
 #include "plan.h"
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
   spdlog::info("rig '{}' ({}): {} mode, scenario '{}' ({} steps at {} Hz), domain {}, {} processes", plan.rig.name,
                plan.rig.source, hil::rig::to_string(plan.rig.mode), plan.rig.scenario.name, plan.rig.step_count(),
                plan.rig.scenario.sim.rate_hz, plan.rig.domain_id, plan.children.size());
-  spdlog::info("{}", hil::sim::describe_valve(plan.rig.scenario.plant));
+  spdlog::info("{}", hil::run::describe_valve(plan.rig.scenario.plant));
   if (plan.plant_name.empty()) {
     spdlog::warn("no process has role: plant (rig file, processes.<name>.role): the run ends when every process "
                  "of the loop has exited; no progress watchdog, no safe-state column, no end-of-run counts");
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
   for (const auto& f : summary.failures) std::cerr << "hil launch: " << f << "\n";
   if (!metrics_path.empty()) {
     try {
-      hil::sim::write_json_file(metrics_path, summary.metrics);
+      hil::run::write_json_file(metrics_path, summary.metrics);
       spdlog::info("wrote {}", metrics_path);
     } catch (const std::exception& e) {
       std::cerr << "hil launch: " << e.what() << "\n";

@@ -36,7 +36,7 @@ RigObserver::RigObserver(const rig::RigConfig& rig, Options options)
     co.plant_name = options_.plant_name;
     collector_ = std::make_unique<rig::RunCollector>(
         rig_,
-        [this](const sim::RunRow& row) {
+        [this](const run::RunRow& row) {
           recorder_->add(row);
           const auto now = std::chrono::steady_clock::now();
           if (rows_.load(std::memory_order_relaxed) == 0) first_row_ = now;

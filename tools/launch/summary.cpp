@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hil/sim/report.h"
+#include "hil/run/report.h"
 
 namespace hil::launch {
 
@@ -50,7 +50,7 @@ RunSummary summarize(const LaunchPlan& plan, const LaunchOptions& options, const
   out << "\n== hil launch: rig '" << rig.name << "' (" << rig.source << "), " << rig::to_string(rig.mode)
       << ", scenario '" << rig.scenario.name << "', " << rig.step_count() << " steps at " << rig.scenario.sim.rate_hz
       << " Hz ==\n";
-  if (collect && counts.rows > 0) out << sim::format_metrics_table({{label, end.summary}});
+  if (collect && counts.rows > 0) out << run::format_metrics_table({{label, end.summary}});
   char line[512];
   const double sim_s = static_cast<double>(counts.rows) * rig.period_s();
   if (collect) {
@@ -174,10 +174,10 @@ RunSummary summarize(const LaunchPlan& plan, const LaunchOptions& options, const
   s.text = out.str();
 
   // As hil sim's (label, metrics, scenario, controller_mode, steps, real_time_factor, csv), then the rig's.
-  nlohmann::json j = collect ? sim::metrics_json({label, end.summary}) : nlohmann::json{{"label", label}};
+  nlohmann::json j = collect ? run::metrics_json({label, end.summary}) : nlohmann::json{{"label", label}};
   j["scenario"] = rig.scenario.source;
   j["controller_mode"] = config::to_string(rig.scenario.controller.mode);
-  j["valve"] = sim::valve_json(rig.scenario.plant);
+  j["valve"] = run::valve_json(rig.scenario.plant);
   j["steps"] = counts.rows;
   j["real_time_factor"] = end.loop_wall_s > 0 ? sim_s / end.loop_wall_s : 0.0;
   if (!options.out_csv.empty()) j["csv"] = options.out_csv;

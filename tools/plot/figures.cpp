@@ -122,14 +122,14 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return out;
 }
 
-bool has_column(const sim::CsvTable& t, const std::string& name) {
+bool has_column(const run::CsvTable& t, const std::string& name) {
   for (const auto& c : t.columns) {
     if (c == name) return true;
   }
   return false;
 }
 
-std::size_t column_of(const sim::CsvTable& t, const std::string& name) {
+std::size_t column_of(const run::CsvTable& t, const std::string& name) {
   for (std::size_t i = 0; i < t.columns.size(); ++i) {
     if (t.columns[i] == name) return i;
   }
@@ -201,12 +201,12 @@ std::string signals_help() {
          "  or the name of any run CSV column (e.g. lambda1, tyre_load)\n";
 }
 
-sim::CsvTable table_from_rows(const std::vector<sim::RunRow>& rows) {
-  sim::CsvTable t;
-  for (const auto& c : sim::kRunColumns) t.columns.emplace_back(c);
+run::CsvTable table_from_rows(const std::vector<run::RunRow>& rows) {
+  run::CsvTable t;
+  for (const auto& c : run::kRunColumns) t.columns.emplace_back(c);
   t.rows.reserve(rows.size());
   for (const auto& r : rows) {
-    const auto v = sim::row_values(r);
+    const auto v = run::row_values(r);
     t.rows.emplace_back(v.begin(), v.end());
   }
   return t;
@@ -217,7 +217,7 @@ Run load_run(const std::string& path, const std::string& label) {
   if (!fs::exists(path, ec)) throw std::invalid_argument(path + ": no such file");
   if (fs::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory, not a run CSV");
   try {
-    return {label, path, sim::read_csv(path)};
+    return {label, path, run::read_csv(path)};
   } catch (const std::exception& e) {
     throw std::invalid_argument(e.what());
   }

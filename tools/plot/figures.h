@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "hil/sim/run_csv.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_csv.h"
+#include "hil/run/run_row.h"
 
 namespace hil::plot {
 
@@ -25,7 +25,7 @@ namespace hil::plot {
 struct Run {
   std::string label;    ///< legend text (any characters; shown literally)
   std::string source;   ///< where it came from (a file name), used in error messages
-  sim::CsvTable table;  ///< run CSV columns (see hil/sim/run_row.h); `t` is required
+  run::CsvTable table;  ///< run CSV columns (see hil/run/run_row.h); `t` is required
 };
 
 struct PlotOptions {
@@ -48,7 +48,7 @@ const std::vector<std::string>& standard_signals();
 std::string signals_help();
 
 /// A run table built from rows in memory (the columns of a run CSV).
-sim::CsvTable table_from_rows(const std::vector<sim::RunRow>& rows);
+run::CsvTable table_from_rows(const std::vector<run::RunRow>& rows);
 
 /// Loads a run CSV for plotting. @throws std::invalid_argument naming the
 /// file if it is missing, unreadable or malformed.

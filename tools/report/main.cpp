@@ -44,7 +44,7 @@ struct Case {
   bool keep_rows = false;  ///< a figure needs the time series
   hil::config::Scenario scenario;
   hil::sim::SimResult result;
-  std::vector<hil::sim::RunRow> rows;
+  std::vector<hil::run::RunRow> rows;
   std::string error;
 };
 
@@ -123,7 +123,7 @@ void run_cases(std::vector<Case>& cases, unsigned jobs) {
       try {
         hil::sim::Simulator sim(c.scenario);
         if (c.keep_rows) c.rows.reserve(c.scenario.sim.step_count() + 1);
-        c.result = sim.run(c.keep_rows ? hil::sim::Simulator::RowSink([&c](const hil::sim::RunRow& row) {
+        c.result = sim.run(c.keep_rows ? hil::sim::Simulator::RowSink([&c](const hil::run::RunRow& row) {
           c.rows.push_back(row);
         })
                                        : hil::sim::Simulator::RowSink{});

@@ -11,7 +11,7 @@
 #include "figures.h"
 #include "hil/core/problems.h"
 #include "hil/metrics/ride_metrics.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
 namespace hil::report {
 namespace {
@@ -354,7 +354,7 @@ Matrix load_matrix(const std::string& path) {
           for (const auto& s : f.signals) {
             const auto& std_sig = plot::standard_signals();
             const bool known = std::find(std_sig.begin(), std_sig.end(), s) != std_sig.end() ||
-                               std::find(sim::kRunColumns.begin(), sim::kRunColumns.end(), s) != sim::kRunColumns.end();
+                               std::find(run::kRunColumns.begin(), run::kRunColumns.end(), s) != run::kRunColumns.end();
             if (!known) r.problem(k + ".signals", s, "not a hil plot signal or run column");
           }
           f.t_min_s = r.number(figs[i]["tmin"], k + ".tmin");

@@ -22,8 +22,8 @@
 
 #include "hil/app/app.h"
 #include "hil/config/scenario.h"
-#include "hil/sim/report.h"
-#include "hil/sim/run_csv.h"
+#include "hil/run/report.h"
+#include "hil/run/run_csv.h"
 #include "hil/sim/simulator.h"
 
 namespace {
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     for (const auto& r : runs) scenarios.push_back(hil::config::load_scenario(r.config, r.sets));
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
 
-    std::vector<hil::sim::LabelledSummary> summaries;
+    std::vector<hil::run::LabelledSummary> summaries;
     nlohmann::json all = nlohmann::json::array();
     bool diverged = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -126,14 +126,14 @@ int main(int argc, char** argv) {
       const std::string label = runs[i].label.empty() ? sc.name : sc.name + " " + runs[i].label;
       spdlog::info("run {}/{}: {} ({} s at {} Hz, controller {})", i + 1, runs.size(), label, sc.sim.duration_s,
                    sc.sim.rate_hz, hil::config::to_string(sc.controller.mode));
-      spdlog::info("  {}", hil::sim::describe_valve(sc.plant));
+      spdlog::info("  {}", hil::run::describe_valve(sc.plant));
       std::string csv_path = out_csv;
       if (!out_dir.empty()) csv_path = (std::filesystem::path(out_dir) / (sanitize(label) + ".csv")).string();
-      std::unique_ptr<hil::sim::RunCsvWriter> csv;
-      if (!csv_path.empty()) csv = std::make_unique<hil::sim::RunCsvWriter>(csv_path);
+      std::unique_ptr<hil::run::RunCsvWriter> csv;
+      if (!csv_path.empty()) csv = std::make_unique<hil::run::RunCsvWriter>(csv_path);
       hil::sim::Simulator sim(sc);
       const auto result = sim.run(
-          [&](const hil::sim::RunRow& row) {
+          [&](const hil::run::RunRow& row) {
             if (csv) csv->write(row);
           },
           [](double t, double fraction) { spdlog::info("  t = {:.2f} s ({:.0f} %)", t, 100.0 * fraction); },
@@ -152,9 +152,9 @@ int main(int argc, char** argv) {
       spdlog::info("  {} steps in {:.3f} s wall ({:.0f}x real time); {} frames rejected, {} gain sets rejected",
                    result.steps, result.wall_time_s, result.real_time_factor(), result.rejected_frames,
                    result.rejected_gains);
-      hil::sim::LabelledSummary ls{label, result.metrics};
+      hil::run::LabelledSummary ls{label, result.metrics};
       summaries.push_back(ls);
-      auto j = hil::sim::metrics_json(ls);
+      auto j = hil::run::metrics_json(ls);
       j["scenario"] = sc.source;
       j["controller_mode"] = hil::config::to_string(sc.controller.mode);
       j["steps"] = result.steps;
@@ -162,13 +162,13 @@ int main(int argc, char** argv) {
       j["outcome"] = hil::sim::to_string(result.outcome);
       if (!result.error.empty()) j["error"] = result.error;
       j["real_time_factor"] = result.real_time_factor();
-      j["valve"] = hil::sim::valve_json(sc.plant);
+      j["valve"] = hil::run::valve_json(sc.plant);
       if (!csv_path.empty()) j["csv"] = csv_path;
       all.push_back(j);
     }
-    std::cout << hil::sim::format_metrics_table(summaries);
+    std::cout << hil::run::format_metrics_table(summaries);
     if (!metrics_path.empty()) {
-      hil::sim::write_json_file(metrics_path, all.size() == 1 ? all[0] : all);
+      hil::run::write_json_file(metrics_path, all.size() == 1 ? all[0] : all);
       spdlog::info("wrote {}", metrics_path);
     }
     if (hil::app::stop_requested()) return 128 + (hil::app::stop_signal() != 0 ? hil::app::stop_signal() : SIGINT);

@@ -18,7 +18,7 @@
 #include "hil/app/app.h"
 #include "hil/control/gains.h"
 #include "hil/fuzzy/weights_io.h"
-#include "hil/sim/run_csv.h"
+#include "hil/run/run_csv.h"
 #include "train.h"
 
 namespace fs = std::filesystem;
@@ -173,14 +173,14 @@ int main(int argc, char** argv) {
       std::vector<std::string> csvs;
       for (const auto& r : rows) {
         const auto sc = train::make_scenario(c, r.ctl);
-        std::unique_ptr<sim::RunCsvWriter> csv;
+        std::unique_ptr<run::RunCsvWriter> csv;
         const std::string csv_path =
             (out_dir / (cname + "_" + std::to_string(figs.size()) + ".csv")).string();
         if (want_csv && (r.label == "passive" || r.label == "type-1 tuned" || r.label == "type-2 tuned")) {
-          csv = std::make_unique<sim::RunCsvWriter>(csv_path);
+          csv = std::make_unique<run::RunCsvWriter>(csv_path);
           csvs.push_back(csv_path);
         }
-        const auto f = train::run(sc, [&](const sim::RunRow& row) {
+        const auto f = train::run(sc, [&](const run::RunRow& row) {
           if (csv) csv->write(row);
         });
         if (csv) csv->close();

@@ -180,7 +180,7 @@ RunFigures run(const config::Scenario& sc, const RowCallback& rows) {
   sim::Simulator sim(sc);
   double sz = 0, sv = 0, sa = 0;
   std::size_t n = 0;
-  const auto res = sim.run([&](const sim::RunRow& row) {
+  const auto res = sim.run([&](const run::RunRow& row) {
     sz += row.z_s_m * row.z_s_m;
     sv += row.dz_s_mps * row.dz_s_mps;
     sa += row.ddz_s_mps2 * row.ddz_s_mps2;
@@ -273,7 +273,7 @@ fuzzy::Dataset build_dataset(const std::vector<Condition>& conds, const std::vec
     std::array<double, K> y{};
     for (std::size_t k = 0; k < K; ++k) y[k] = fuzzy::gain_to_output(ranges.range[k], fuzzy::gain_value(targets[c], k));
     std::size_t i = 0;
-    run(make_scenario(conds[c], ctl), [&](const sim::RunRow& row) {
+    run(make_scenario(conds[c], ctl), [&](const run::RunRow& row) {
       if (i++ % static_cast<std::size_t>(sample_every) != 0) return;
       ext.push_back({row.s, row.f_a_n - row.f_d_n, row.ddz_s_mps2});
       tgt.push_back(y);

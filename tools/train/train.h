@@ -28,7 +28,7 @@
 #include "hil/core/signals.h"
 #include "hil/fuzzy/tuner.h"
 #include "hil/metrics/ride_metrics.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
 namespace hil::train {
 
@@ -84,7 +84,7 @@ struct RunFigures {
 /// J = rms_wk + 20·rms(z_s) + 50·max(0, max_travel − 0.08 m) + 2·(time at force limit / duration)
 double cost(const metrics::RideSummary& m, double rms_z_s);
 
-using RowCallback = std::function<void(const sim::RunRow&)>;
+using RowCallback = std::function<void(const run::RunRow&)>;
 RunFigures run(const config::Scenario& sc, const RowCallback& rows = {});
 
 struct SearchResult {

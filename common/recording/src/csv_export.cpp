@@ -8,7 +8,7 @@
 
 #include "hil/recording/types.h"
 #include "hil/rig/topics.h"
-#include "hil/sim/run_csv.h"
+#include "hil/run/run_csv.h"
 
 namespace hil::recording {
 
@@ -123,8 +123,8 @@ CsvExportResult export_csv(const SessionReader& session, const std::string& dir,
       result.run_skipped = "the session lacks " + missing;
     } else {
       const std::string path = (fs::path(dir) / "run.csv").string();
-      sim::RunCsvWriter w(path);
-      result.run = join_run(session, join_params(session), [&](const sim::RunRow& r) { w.write(r); });
+      run::RunCsvWriter w(path);
+      result.run = join_run(session, join_params(session), [&](const run::RunRow& r) { w.write(r); });
       w.close();
       result.run_written = true;
       result.files.push_back(path);

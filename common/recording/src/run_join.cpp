@@ -70,7 +70,7 @@ JoinParams join_params(const SessionReader& session) {
 }
 
 JoinCounts join_run(const SessionReader& session, const JoinParams& params,
-                    const std::function<void(const sim::RunRow&)>& sink) {
+                    const std::function<void(const run::RunRow&)>& sink) {
   using rig::Topic;
   JoinCounts counts;
   const auto& truth_t = session.topic(rig::topic_name(Topic::plant_truth));
@@ -169,7 +169,7 @@ JoinCounts join_run(const SessionReader& session, const JoinParams& params,
       g = Gains{};
     }
     const Partial& p = it->second;
-    sim::RunRow row = sim::make_row(p.truth, p.state, p.demand, p.command, params.cascade ? g : Gains{});
+    run::RunRow row = run::make_row(p.truth, p.state, p.demand, p.command, params.cascade ? g : Gains{});
     const auto sc = safe_changes.upper_bound(k);
     row.safe_state = (sc != safe_changes.begin() && std::prev(sc)->second) ? 1.0 : 0.0;
     ++counts.rows;

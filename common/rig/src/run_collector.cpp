@@ -235,7 +235,7 @@ bool RunCollector::complete(std::uint64_t k, const Partial& p) const {
 void RunCollector::emit(std::uint64_t k, const Partial& p) {
   inbox_.apply_before(k);
   const Gains gains = cascade_ ? guard_.gains() : Gains{};
-  sim::RunRow row = sim::make_row(p.truth, p.state, p.demand, p.command, gains);
+  run::RunRow row = run::make_row(p.truth, p.state, p.demand, p.command, gains);
   const auto it = safe_changes_.upper_bound(k);
   row.safe_state = (it != safe_changes_.begin() && std::prev(it)->second) ? 1.0 : 0.0;
   ++counts_.rows;
@@ -342,10 +342,10 @@ void RunCollector::interrupt() { waiter_->interrupt(); }
 
 RunRecorder::RunRecorder(const config::Scenario& scenario, const std::string& csv_path)
     : metrics_(sim::metrics_params_for(scenario)), static_load_n_(scenario.plant.vehicle.static_tyre_load_n()) {
-  if (!csv_path.empty()) csv_ = std::make_unique<sim::RunCsvWriter>(csv_path);
+  if (!csv_path.empty()) csv_ = std::make_unique<run::RunCsvWriter>(csv_path);
 }
 
-void RunRecorder::add(const sim::RunRow& row) {
+void RunRecorder::add(const run::RunRow& row) {
   if (csv_) csv_->write(row);
   sim::add_row(metrics_, row, static_load_n_);
   ++rows_;

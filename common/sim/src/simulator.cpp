@@ -12,7 +12,7 @@ metrics::MetricsParams metrics_params_for(const config::Scenario& sc) {
   return p;
 }
 
-void add_row(metrics::RideMetrics& m, const RunRow& row, double static_tyre_load_n) {
+void add_row(metrics::RideMetrics& m, const run::RunRow& row, double static_tyre_load_n) {
   metrics::RideSample s;
   s.t_s = row.t_s;
   s.body_accel_mps2 = row.ddz_s_mps2;
@@ -82,7 +82,7 @@ SimResult Simulator::run(const RowSink& sink, const Progress& progress, StopChec
       applied = pending.front();
       pending.pop_front();
     }
-    const RunRow row = make_row(truth, state, out.demand, out.command, out.gains_used);
+    const run::RunRow row = run::make_row(truth, state, out.demand, out.command, out.gains_used);
     add_row(metrics, row, static_load);
     if (sink) sink(row);
     // Every command is fresh here (the safe state cannot engage): the same

@@ -67,7 +67,7 @@ RunFigures run_figures(const config::Scenario& scenario) {
     const double vmax = valve_flow_speed_limit(scenario.plant.actuator);
     std::size_t n = 0, lim = 0, sat = 0, over = 0;
     double sv2 = 0.0, svmax = 0.0, fe2 = 0.0;
-    const auto res = sim.run([&](const sim::RunRow& r) {
+    const auto res = sim.run([&](const run::RunRow& r) {
       ++n;
       lim += r.i_sv_limited > 0.5 ? 1 : 0;
       sat += r.f_d_saturated > 0.5 ? 1 : 0;

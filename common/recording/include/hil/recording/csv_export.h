@@ -7,7 +7,7 @@
 ///    flattened (types.h: "stamp.frame_seq", "raw[3]", a sequence as JSON text);
 ///    doubles with 17 significant digits (exact round trip);
 ///  - run.csv: `hil sim`'s run CSV joined per frame_seq (run_join.h), written
-///    by hil::sim::RunCsvWriter, so it is byte for byte what `hil sim --out`
+///    by hil::run::RunCsvWriter, so it is byte for byte what `hil sim --out`
 ///    and `hil launch --out` write for the same run. Only when the session has
 ///    the four per-frame topics.
 

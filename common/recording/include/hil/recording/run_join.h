@@ -3,7 +3,7 @@
 /// A recorded session joined back into `hil sim`'s run rows (the run CSV),
 /// per frame_seq, by the rule hil::rig::RunCollector applies live:
 ///
-///   row k = sim::make_row(plant_truth k, plant_state k, force_demand k, valve_command k, gains in force at k)
+///   row k = run::make_row(plant_truth k, plant_state k, force_demand k, valve_command k, gains in force at k)
 ///
 /// gains in force at k: a control::GainGuard started with the scenario's
 /// controller.gains (the session's `initial_gains`), offered every recorded
@@ -26,7 +26,7 @@
 #include "hil/core/signals.h"
 #include "hil/recording/session.h"
 #include "hil/recording/undecodable.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
 namespace hil::recording {
 
@@ -55,6 +55,6 @@ struct JoinCounts {
 /// @throws UnknownTopicError if the session lacks one of the four per-frame topics
 /// @throws SessionError if the file is corrupt
 JoinCounts join_run(const SessionReader& session, const JoinParams& params,
-                    const std::function<void(const sim::RunRow&)>& sink);
+                    const std::function<void(const run::RunRow&)>& sink);
 
 }  // namespace hil::recording

@@ -1,7 +1,7 @@
 #pragma once
 /// @file run_collector.h
 /// RunCollector: a passive observer of a running rig that joins what the
-/// processes publish per frame into hil::sim::RunRow, the row `hil sim`
+/// processes publish per frame into hil::run::RunRow, the row `hil sim`
 /// writes, and hands complete rows to a sink in frame order. Used by
 /// `hil launch --out` and by the integration tests (a lockstep rig's rows
 /// equal `hil sim`'s bit for bit).
@@ -61,8 +61,8 @@
 #include "hil/rig/rig_config.h"
 #include "hil/rig/shutdown_receipts.h"
 #include "hil/rig/topic_types.h"
-#include "hil/sim/run_csv.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_csv.h"
+#include "hil/run/run_row.h"
 #include "hil/transport/transport.h"
 
 namespace hil::rig {
@@ -79,7 +79,7 @@ struct CollectorCounts {
 
 class RunCollector {
  public:
-  using RowSink = std::function<void(const sim::RunRow&)>;
+  using RowSink = std::function<void(const run::RunRow&)>;
 
   struct Options {
     std::string name = "collector";     ///< participant name
@@ -203,10 +203,10 @@ class RunRecorder {
   /// @param csv_path  empty: no CSV
   /// @throws std::runtime_error naming the path if the CSV cannot be opened
   explicit RunRecorder(const config::Scenario& scenario, const std::string& csv_path = {});
-  void add(const sim::RunRow& row);
+  void add(const run::RunRow& row);
   /// A RowSink that adds to this recorder (which must outlive it).
   RunCollector::RowSink sink() {
-    return [this](const sim::RunRow& r) { add(r); };
+    return [this](const run::RunRow& r) { add(r); };
   }
   /// Closes the CSV. @throws std::runtime_error on a write error
   void close();
@@ -214,7 +214,7 @@ class RunRecorder {
   std::uint64_t rows() const noexcept { return rows_; }
 
  private:
-  std::unique_ptr<sim::RunCsvWriter> csv_;
+  std::unique_ptr<run::RunCsvWriter> csv_;
   metrics::RideMetrics metrics_;
   double static_load_n_;
   std::uint64_t rows_ = 0;

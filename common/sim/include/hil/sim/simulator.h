@@ -34,7 +34,7 @@
 #include "hil/road/road.h"
 #include "hil/sim/control_stack.h"
 #include "hil/sim/plant_step.h"
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
 namespace hil::sim {
 
@@ -42,7 +42,7 @@ namespace hil::sim {
 metrics::MetricsParams metrics_params_for(const config::Scenario& scenario);
 
 /// Adds one row to a metrics accumulator (shared by sim, rig and bag export).
-void add_row(metrics::RideMetrics& metrics, const RunRow& row, double static_tyre_load_n);
+void add_row(metrics::RideMetrics& metrics, const run::RunRow& row, double static_tyre_load_n);
 
 enum class SimOutcome : std::uint8_t { completed, interrupted, diverged };
 const char* to_string(SimOutcome o) noexcept;
@@ -63,7 +63,7 @@ struct SimResult {
 
 class Simulator {
  public:
-  using RowSink = std::function<void(const RunRow&)>;
+  using RowSink = std::function<void(const run::RunRow&)>;
   using Progress = std::function<void(double sim_t_s, double fraction)>;
   /// Polled before every control step (e.g. hil::app::stop_requested); true ends the run.
   using StopCheck = bool (*)();

@@ -1,4 +1,4 @@
-#include "hil/sim/report.h"
+#include "hil/run/report.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace hil::sim {
+namespace hil::run {
 
 std::string format_metrics_table(const std::vector<LabelledSummary>& runs) {
   if (runs.empty()) return "";
@@ -99,4 +99,4 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
   if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
-}  // namespace hil::sim
+}  // namespace hil::run

@@ -1,6 +1,6 @@
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
-namespace hil::sim {
+namespace hil::run {
 
 std::array<double, kRunColumnCount> row_values(const RunRow& r) {
   return {r.t_s, r.z_r_m, r.z_s_m, r.dz_s_mps, r.ddz_s_mps2, r.z_u_m, r.dz_u_mps, r.ddz_u_mps2,
@@ -44,4 +44,4 @@ RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDem
   return r;
 }
 
-}  // namespace hil::sim
+}  // namespace hil::run

@@ -1,4 +1,4 @@
-#include "hil/sim/run_csv.h"
+#include "hil/run/run_csv.h"
 
 #include <cerrno>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace hil::sim {
+namespace hil::run {
 
 RunCsvWriter::RunCsvWriter(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "w");
@@ -88,4 +88,4 @@ CsvTable read_csv(const std::string& path) {
   return t;
 }
 
-}  // namespace hil::sim
+}  // namespace hil::run

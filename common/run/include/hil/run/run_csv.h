@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "hil/sim/run_row.h"
+#include "hil/run/run_row.h"
 
-namespace hil::sim {
+namespace hil::run {
 
 class RunCsvWriter {
  public:
@@ -40,4 +40,4 @@ struct CsvTable {
 /// @throws std::runtime_error naming file:line on a malformed file.
 CsvTable read_csv(const std::string& path);
 
-}  // namespace hil::sim
+}  // namespace hil::run

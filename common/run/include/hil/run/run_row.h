@@ -9,7 +9,7 @@
 
 #include "hil/core/signals.h"
 
-namespace hil::sim {
+namespace hil::run {
 
 struct RunRow {
   double t_s = 0.0;
@@ -62,4 +62,4 @@ std::array<double, kRunColumnCount> row_values(const RunRow& row);
 RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDemand& demand,
                 const ValveCommand& command, const Gains& gains);
 
-}  // namespace hil::sim
+}  // namespace hil::run

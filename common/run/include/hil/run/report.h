@@ -10,7 +10,7 @@
 #include "hil/metrics/ride_metrics.h"
 #include "hil/model/plant_params.h"
 
-namespace hil::sim {
+namespace hil::run {
 
 struct LabelledSummary {
   std::string label;  ///< e.g. "paper_road1 / fixed"
@@ -32,4 +32,4 @@ nlohmann::json valve_json(const model::PlantParams& plant);
 /// Writes JSON to a file. @throws std::runtime_error naming the path on failure.
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
-}  // namespace hil::sim
+}  // namespace hil::run
