@@ -7,7 +7,7 @@ hil_add_gtest(NAME test_rig_unit
   LABELS "unit")
 
 hil_add_gtest(NAME test_rig_integration
-  SOURCES test_lockstep.cpp test_qos.cpp test_realtime.cpp test_bad_samples.cpp test_cli.cpp test_forged_inputs.cpp test_divergence.cpp
+  SOURCES test_lockstep.cpp test_qos.cpp test_realtime.cpp test_bad_samples.cpp test_cli.cpp test_forged_inputs.cpp test_divergence.cpp test_stalled_reader.cpp
   LIBS hil_rig hil_fuzzy
   LABELS "integration;dds")
 target_compile_definitions(test_rig_integration PRIVATE HIL_BIN_DIR="$<TARGET_FILE_DIR:hil-plant>")

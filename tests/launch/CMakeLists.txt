@@ -13,7 +13,7 @@ hil_add_gtest(NAME test_launch
   SOURCES test_launch.cpp test_bridge.cpp
   LIBS hil_transport nlohmann_json::nlohmann_json
   LABELS "integration;dds"
-  SERIAL_MATCHING "^(Bench[.]QuickRun|Launch[.](SpinningRealtimeThreadIsDemoted|ObserversComeAndGoAroundARealtimeRigUnderLoad))$")
+  SERIAL_MATCHING "^(Bench[.]QuickRun|Launch[.](SpinningRealtimeThreadIsDemoted|ObserversComeAndGoAroundARealtimeRigUnderLoad|ForeignReaderDoesNotHoldTheShutdown))$")
 target_compile_definitions(test_launch PRIVATE HIL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 # The binaries the tests run, those this tree builds (checked once every
 # directory is configured: bench/ comes after tests/).

@@ -14,6 +14,7 @@
 //   218 Launch.StalledPlantStopsTheRig          219 Launch.ForeignReaderDoesNotHoldTheShutdown
 //   220 Launch.SpinningRealtimeThreadIsDemoted  221 Launch.ObserversComeAndGoAroundARealtimeRigUnderLoad
 //   222 Launch.ForeignReaderBeforeTheRigCostsNoRow
+//   223..225 StalledReader.* (tests/integration/test_stalled_reader.cpp)
 // UDP ports of the DAQ link: 66x0/66x1 per test; discovery server 11830.
 
 #include <fcntl.h>

@@ -168,3 +168,30 @@ TEST_F(ShmSweepTest, RemoveOwnFamiliesTakesOnlyTheFamiliesWhoseLockThisProcessHo
 }
 
 }  // namespace
+
+namespace {
+
+// A process leaving the domain removes the domain's port families that no
+// other live process uses (its own use does not count: it has deleted its
+// participants), and nothing else: not a port another process holds, not
+// another domain's port, not a segment.
+TEST_F(ShmSweepTest, RemoveDeadPortsTakesOnlyThisDomainsPortsNoOtherProcessUses) {
+  for (const char* f : {"fastrtps_port7410", "sem.fastrtps_port7410_mutex", "fastrtps_port7411",
+                        "sem.fastrtps_port7411_mutex", "fastrtps_port7412", "fastrtps_port7660",
+                        "sem.fastrtps_port7660_mutex", "fastrtps_abcd", "fastrtps_abcd_el"}) {
+    touch(f);
+  }
+  hold_open("fastrtps_port7411");  // a live listener of domain 0 (forked first: it inherits no descriptor)
+  const int own = ::open((dir_ / "fastrtps_port7412").c_str(), O_RDONLY);  // this process: does not count
+  ASSERT_GE(own, 0);
+  const auto removed = ShmSweep(0, dir_.string()).remove_dead_ports();
+  ::close(own);
+  EXPECT_EQ(std::set<std::string>(removed.begin(), removed.end()),
+            (std::set<std::string>{"fastrtps_port7410", "sem.fastrtps_port7410_mutex", "fastrtps_port7412"}));
+  for (const char* f : {"fastrtps_port7411", "sem.fastrtps_port7411_mutex", "fastrtps_port7660",
+                        "sem.fastrtps_port7660_mutex", "fastrtps_abcd", "fastrtps_abcd_el"}) {
+    EXPECT_TRUE(exists(f)) << f;
+  }
+}
+
+}  // namespace

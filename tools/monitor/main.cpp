@@ -24,6 +24,7 @@
 #include "hil/monitor/run.h"
 #include "hil/monitor/schema_check.h"
 #include "hil/rig/rig_config.h"
+#include "hil/transport/shm_sweep.h"
 #include "http_server.h"
 
 namespace {
@@ -156,6 +157,11 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Leaving the domain: its dead port files go (hil/transport/shm_sweep.h).
+  struct DeadPortSweep {
+    std::uint32_t domain;
+    ~DeadPortSweep() { (void)hil::transport::ShmSweep(domain).remove_dead_ports(); }
+  } const sweep_on_exit{mo.rig ? mo.rig->domain_id : mo.participant.domain_id};
   try {
     hil::monitor::Monitor monitor(mo);
     std::unique_ptr<hil::monitor::HttpServer> server;

@@ -81,6 +81,7 @@ int ServiceRuntime::main(int argc, char** argv, const Body& body) {
   } catch (const std::exception& e) {
     spdlog::error("final status: {}", e.what());
   }
+  report_write_failures();
   watchdog_.reset();
   {
     // Bounded (exit_deadline.h): Fast DDS 2.9.1 can hang deleting a writer
@@ -97,6 +98,9 @@ int ServiceRuntime::main(int argc, char** argv, const Body& body) {
     tracked_.clear();
     participant_.reset();
   }
+  // The last process out of the domain removes the port files that a peer
+  // which had to exit without its teardown left to no one.
+  (void)transport::ShmSweep(rig_.domain_id).remove_dead_ports();
   spdlog::info("stopped ({})", stop_reason().empty() ? "done" : stop_reason());
   return rc;
 }
@@ -365,9 +369,22 @@ void ServiceRuntime::housekeeping() {
   }
   if (period) {
     publish_health(now);
+    report_write_failures();
     for (const auto& r : reporters_) r();
     const std::int64_t p = static_cast<std::int64_t>(rig_.timing.status_period_s * 1e9);
     next_status_ns_ = (next_status_ns_ == 0 || now - next_status_ns_ > p) ? now + p : next_status_ns_ + p;
+  }
+}
+
+void ServiceRuntime::report_write_failures() {
+  for (auto& t : tracked_) {
+    if (!t.writer) continue;
+    const std::uint64_t total = t.writer->counters().write_failures;
+    if (total == t.reported_write_failures) continue;
+    spdlog::error("writer of {}: DDS refused {} write(s) since the last report ({} in total): its readers never "
+                  "get those samples",
+                  topic_name(t.topic), total - t.reported_write_failures, total);
+    t.reported_write_failures = total;
   }
 }
 

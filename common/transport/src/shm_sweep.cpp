@@ -144,6 +144,20 @@ std::vector<std::string> ShmSweep::sweep() {
   return removed;
 }
 
+std::vector<std::string> ShmSweep::remove_dead_ports() const {
+  const std::vector<std::string> now = current();  // listed before the users are looked for (sweep())
+  std::set<std::string> busy;
+  for (const auto& n : in_use(dir_, false)) busy.insert(family_of(n));
+  std::vector<std::string> removed;
+  for (const auto& n : now) {
+    const std::string f = family_of(n);
+    if (port_of_family(f) < 0 || !in_domain(f) || busy.count(f) != 0) continue;
+    std::error_code ec;
+    if (fs::remove(fs::path(dir_) / n, ec)) removed.push_back(n);
+  }
+  return removed;
+}
+
 std::vector<std::string> ShmSweep::remove_own_families(const std::string& dir) {
   std::set<std::string> owned;
   std::error_code ec;

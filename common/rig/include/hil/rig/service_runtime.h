@@ -204,8 +204,12 @@ class ServiceRuntime {
     const transport::detail::WriterCore* writer = nullptr;
     const transport::detail::ReaderCore* reader = nullptr;
     std::int32_t expected = 0;
+    std::uint64_t reported_write_failures = 0;  ///< writer: refused writes at the last report
   };
 
+  /// Logs every writer's writes DDS refused since the last call (an error:
+  /// a refused write is a frame its readers never get).
+  void report_write_failures();
   void setup(const std::vector<std::string>& sets);
   void track_writer(Topic t, const transport::detail::WriterCore* w, std::int32_t expected);
   void track_reader(Topic t, const transport::detail::ReaderCore* r, std::int32_t expected);

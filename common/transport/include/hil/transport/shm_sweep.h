@@ -76,6 +76,14 @@ class ShmSweep {
   /// @return the names removed
   static std::vector<std::string> remove_own_families(const std::string& dir = "/dev/shm");
 
+  /// For a process leaving the domain, after it deleted its participants:
+  /// removes this domain's port families that no other live process maps
+  /// or holds open. Fast DDS removes a port's files when its last user
+  /// closes it, and a process that had to end without deleting its
+  /// participants (hil::app::ExitDeadline) never closes the ports it wrote
+  /// to, so without this they outlive everyone. @return the names removed
+  std::vector<std::string> remove_dead_ports() const;
+
  private:
   bool in_domain(const std::string& family) const;
 
