@@ -13,3 +13,7 @@ road:
 controller:
   mode: fixed
   gains_preset: recommended
+# Sensor faults (docs/model.md §3; kinds stuck, offset, drift, gain, noise,
+# spikes, non_finite), e.g. the body accelerometer stuck from 2 s for 0.5 s:
+# faults:
+#   - {kind: stuck, channel: body_accel, start_s: 2.0, duration_s: 0.5}

@@ -1,6 +1,7 @@
 // Every configuration error names the key and the file, and nothing runs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -133,6 +134,68 @@ TEST_F(ScenarioFile, RelativePathsResolveAgainstTheScenario) {
   std::ofstream(dir_ / "road.csv") << "t,z_r\n0,0\n1,0.01\n";
   const auto sc = load_scenario(path);
   EXPECT_EQ(sc.road.table.file, (dir_ / "road.csv").lexically_normal().string());
+}
+
+}  // namespace
+}  // namespace hil::config
+
+namespace hil::config {
+namespace {
+
+// `faults:` (issue 17): each item read with its keys checked like any map;
+// a bad item is an error naming faults[i].<key> and the file; nothing loads.
+class FaultsFile : public ::testing::Test {
+ protected:
+  std::string error_of(const std::string& faults) {
+    dir_ = fs::temp_directory_path() / ("hil_cfg_faults_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    const auto p = (dir_ / "s.yaml").string();
+    std::ofstream(p) << "road: {type: paper1}\nfaults:\n" << faults;
+    try {
+      scenario_ = load_scenario(p);
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+      return e.what();
+    }
+    return "";
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+  Scenario scenario_;
+};
+
+TEST_F(FaultsFile, AListOfSensorFaultsLoads) {
+  ASSERT_EQ(error_of("  - {kind: stuck, channel: body_accel, start_s: 1.5, duration_s: 0.25}\n"
+                     "  - {kind: spikes, channel: actuator_force, start_s: 0.5, value: 400, period_s: 0.1}\n"),
+            "");
+  ASSERT_EQ(scenario_.sensor_faults.size(), 2U);
+  EXPECT_EQ(scenario_.sensor_faults[0].kind, model::SensorFaultKind::stuck);
+  EXPECT_EQ(scenario_.sensor_faults[0].channel, SensorChannel::body_accel);
+  EXPECT_EQ(scenario_.sensor_faults[0].start_s, 1.5);
+  EXPECT_EQ(scenario_.sensor_faults[0].duration_s, 0.25);
+  EXPECT_EQ(scenario_.sensor_faults[1].channel, SensorChannel::actuator_force);
+  EXPECT_TRUE(std::isinf(scenario_.sensor_faults[1].duration_s)) << "absent: to the end of the run";
+  EXPECT_EQ(scenario_.sensor_faults[1].period_s, 0.1);
+}
+
+TEST_F(FaultsFile, BadItemsNameTheirKey) {
+  EXPECT_NE(error_of("  - {kind: jammed, channel: body_accel}\n").find("faults[0].kind"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: tyre}\n").find("faults[0].channel"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: body_accel, colour: red}\n").find("faults[0].colour"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {channel: body_accel}\n").find("faults[0].kind"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: body_accel, duration_s: -1}\n").find("faults[0].duration_s"),
+            std::string::npos);
+  const std::string overlap = error_of("  - {kind: offset, channel: body_vel, value: 0.1}\n"
+                                       "  - {kind: stuck, channel: body_vel, start_s: 2}\n");
+  EXPECT_NE(overlap.find("faults[1].kind"), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("overlaps faults[0]"), std::string::npos) << overlap;
+  EXPECT_NE(error_of("  - 3\n").find("faults[0]"), std::string::npos);
+  std::string not_a_list = error_of(" {kind: offset}\n");
+  EXPECT_NE(not_a_list.find("faults"), std::string::npos) << not_a_list;
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ class Lockstep : public RigProcessTest {
  protected:
   /// Runs the default rig with `sets` (plus the domain, one observer, a
   /// short duration) and compares with hil sim given `sim_sets`.
-  void run_and_compare(std::uint32_t domain_id, std::vector<std::string> scenario_sets) {
+  void run_and_compare(std::uint32_t domain_id, std::vector<std::string> scenario_sets,
+                       std::size_t sensor_faults = 0) {
     const std::string rig_file = source_path("configs/rigs/default.yaml");
     std::vector<std::string> sets{this->domain(static_cast<int>(domain_id)), "timing.observers=1",
                                   "timing.status_period_s=0.2", "scenario.duration=1.5"};
@@ -33,6 +34,7 @@ class Lockstep : public RigProcessTest {
     sets = with(sets, loopback());
     const RigConfig rig = load_rig(rig_file, sets);
     ASSERT_EQ(rig.step_count(), 1500U);
+    ASSERT_EQ(rig.scenario.sensor_faults.size(), sensor_faults);
 
     const std::string rig_csv = dir_ + "/rig.csv";
     std::vector<run::RunRow> rows;
@@ -99,6 +101,16 @@ class Lockstep : public RigProcessTest {
 TEST_F(Lockstep, FixedEqualsSimBitForBit) { run_and_compare(150, {}); }
 
 TEST_F(Lockstep, PassiveEqualsSimBitForBit) { run_and_compare(151, {"controller.mode=passive"}); }
+
+// A fault campaign (issue 17) of the plant side: the rig and hil sim take the
+// same faulted frames, so the runs stay equal bit for bit (noise seeded).
+TEST_F(Lockstep, SensorFaultsEqualSimBitForBit) {
+  run_and_compare(161, {"faults=[{kind: offset, channel: body_accel, start_s: 0.3, duration_s: 0.4, value: 0.8}, "
+                        "{kind: stuck, channel: wheel_disp, start_s: 0.5, duration_s: 0.2}, "
+                        "{kind: noise, channel: body_vel, start_s: 0.1, value: 0.01}, "
+                        "{kind: spikes, channel: actuator_force, start_s: 0.2, period_s: 0.1, value: 300}]"},
+                  4);
+}
 
 // The type-2 tuner in its own process: gains stamped k reach both
 // controllers before step k+1, exactly hil sim's order.

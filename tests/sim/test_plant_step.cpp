@@ -145,3 +145,48 @@ TEST(PlantStep, WithoutABypassTheSafeStateIsThePassiveTwin) {
 
 }  // namespace
 }  // namespace hil::sim
+
+namespace hil::sim {
+namespace {
+
+// The scenario's faults act in the plant side of the step, on the frame
+// only: with a stuck body accelerometer from 0.6 s to 0.7 s (road 1's first
+// piece runs from 0.3 s) the frames differ
+// from the un-faulted step's on that channel, in that window, and nowhere
+// else, and the truth does not differ at all while the commands are the same.
+TEST(PlantStep, SensorFaultsChangeTheFrameInTheirWindowOnly) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const config::Scenario clean = config::load_scenario(file, {"duration=0.8"});
+  const config::Scenario faulted = config::load_scenario(
+      file, {"duration=0.8", "faults=[{kind: stuck, channel: body_accel, start_s: 0.6, duration_s: 0.1}]"});
+  ASSERT_EQ(faulted.sensor_faults.size(), 1U);
+  const SafeStateConfig safe{};
+  PlantStep a(clean, safe);
+  PlantStep b(faulted, safe);
+  const auto ch = static_cast<std::size_t>(SensorChannel::body_accel);
+  std::size_t changed = 0;
+  double held = 0.0;
+  for (std::uint64_t k = 0; k < a.step_count(); ++k) {
+    PlantTruth ta, tb;
+    SensorFrame fa, fb;
+    a.sample(k, static_cast<std::int64_t>(k) * 1'000'000, ta, fa);
+    b.sample(k, static_cast<std::int64_t>(k) * 1'000'000, tb, fb);
+    ASSERT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0) << "truth at step " << k;
+    const bool in_window = k >= 600 && k < 700;
+    for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
+      if (c == ch && in_window) {
+        if (k == 600) held = fa.raw[c];  // the value at the fault's first sample (identity calibration)
+        ASSERT_EQ(fb.raw[c], held) << k;
+        changed += fa.raw[c] != fb.raw[c] ? 1 : 0;
+      } else {
+        ASSERT_EQ(std::memcmp(&fa.raw[c], &fb.raw[c], sizeof(double)), 0) << "channel " << c << " step " << k;
+      }
+    }
+    (void)a.advance(true, 0.0);
+    (void)b.advance(true, 0.0);
+  }
+  EXPECT_GT(changed, 90U) << "the body moves: a stuck sensor differs from the live one";
+}
+
+}  // namespace
+}  // namespace hil::sim

@@ -79,6 +79,32 @@ void read_sensors(const Section& s, model::SensorParams& p) {
   }
 }
 
+/// `faults:` of the sensor kinds (model::SensorFault; issue 17).
+void read_faults(const Section& top, std::vector<model::SensorFault>& out) {
+  std::vector<std::string> kinds;
+  for (std::size_t i = 0; i < model::kSensorFaultKindCount; ++i) {
+    kinds.emplace_back(model::to_string(static_cast<model::SensorFaultKind>(i)));
+  }
+  std::vector<std::string> channels;
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) channels.emplace_back(model::channel_name(static_cast<SensorChannel>(i)));
+  for (const Section& f : top.items("faults")) {
+    model::SensorFault fault;
+    if (!f.has("kind")) f.add_problem("kind", "(absent)", "is required: one of the fault kinds");
+    if (!f.has("channel")) f.add_problem("channel", "(absent)", "is required: the sensor channel");
+    const std::string kind = f.get_choice("kind", "offset", kinds);
+    const std::string channel = f.get_choice("channel", "body_accel", channels);
+    fault.kind = model::sensor_fault_kind(kind).value_or(model::SensorFaultKind::offset);
+    for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+      if (channels[i] == channel) fault.channel = static_cast<SensorChannel>(i);
+    }
+    fault.start_s = f.get_double("start_s", fault.start_s);
+    fault.duration_s = f.get_double("duration_s", fault.duration_s);
+    fault.value = f.get_double("value", fault.value);
+    fault.period_s = f.get_double("period_s", fault.period_s);
+    out.push_back(fault);
+  }
+}
+
 void read_ingest(const Section& s, ingest::IngestParams& p) {
   const std::string v = s.get_choice("velocity_source", "measured", {"measured", "estimated"});
   p.velocity_source = v == "estimated" ? ingest::VelocitySource::estimated : ingest::VelocitySource::measured;
@@ -323,6 +349,7 @@ Problems Scenario::validate() const {
   auto add = [&p](const Problems& more) { p.insert(p.end(), more.begin(), more.end()); };
   add(plant.validate());
   add(sensors.validate());
+  add(model::validate_sensor_faults(sensor_faults));
   add(ingest.validate());
   add(road.validate());
   add(controller.model_error.validate("controller.model_error"));
@@ -371,6 +398,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& where, const 
   read_road(road, base_dir, sc.road, reader);
   read_road_filter(road.child("filter"), sc.plant.road_filter);
   read_sensors(top.child("sensors"), sc.sensors);
+  read_faults(top, sc.sensor_faults);
   read_ingest(top.child("ingest"), sc.ingest);
   read_controller(top.child("controller"), base_dir, sc.controller);
 

@@ -257,6 +257,26 @@ Section Section::child(const std::string& key) const {
   return Section(reader_, n, path_of(key));
 }
 
+std::vector<Section> Section::items(const std::string& key) const {
+  std::vector<Section> out;
+  const YAML::Node n = lookup(key);
+  if (!n) return out;
+  if (!n.IsSequence()) {
+    add_problem(key, scalar_text(n), "must be a list");
+    return out;
+  }
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string item = key + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) {
+      add_problem(item, scalar_text(n[i]), "must be a map of keys");
+      continue;
+    }
+    reader_->mark(path_of(item));
+    out.push_back(Section(reader_, n[i], path_of(item)));
+  }
+  return out;
+}
+
 std::vector<std::string> Section::keys() const {
   std::vector<std::string> out;
   if (!node_ || !node_.IsMap()) return out;
@@ -273,6 +293,14 @@ void YamlReader::add(const Problems& problems) {
 }
 
 void YamlReader::collect_unknown(const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    // Only the items read as maps (Section::items); a list of numbers has no keys.
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item = path + "[" + std::to_string(i) + "]";
+      if (used_.count(item) != 0 && accepted_.count(item) == 0) collect_unknown(node[i], item);
+    }
+    return;
+  }
   if (!node.IsMap()) return;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();

@@ -16,6 +16,7 @@ PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
       passive_(passive_params(sc.plant), *road_),
       bypass_physical_(sc.plant.bypass.enabled && sc.plant.actuator_active),
       sensors_(sc.sensors),
+      faults_(sc.sensor_faults, sc.sensors),
       safe_(safe),
       dt_(sc.sim.period_s()),
       n_(sc.sim.step_count()) {
@@ -27,6 +28,7 @@ void PlantStep::reset() noexcept {
   active_.reset(0.0);
   passive_.reset(0.0);
   safe_.reset();
+  faults_.reset();
   on_passive_ = false;
   k_ = 0;
 }
@@ -37,6 +39,7 @@ void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth
   truth = current().truth();
   truth.stamp = stamp;
   frame = sensors_.sample(truth, stamp);
+  if (!faults_.empty()) faults_.apply(static_cast<double>(k) * dt_, frame);
 }
 
 void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, RoadSample& road,

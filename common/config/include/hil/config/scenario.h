@@ -16,6 +16,7 @@
 #include "hil/core/problems.h"
 #include "hil/ingest/ingest.h"
 #include "hil/model/plant_params.h"
+#include "hil/model/sensor_faults.h"
 #include "hil/model/sensor_model.h"
 #include "hil/road/road.h"
 
@@ -42,6 +43,9 @@ struct Scenario {
   SimParams sim;
   model::PlantParams plant;
   model::SensorParams sensors;
+  /// `faults:` (issue 17), the sensor kinds: applied by the plant side of
+  /// every step (hil::sim::PlantStep), in hil sim and in the rig alike.
+  std::vector<model::SensorFault> sensor_faults;
   ingest::IngestParams ingest;
   road::RoadParams road;
   ControllerConfig controller;

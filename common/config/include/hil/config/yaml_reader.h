@@ -48,6 +48,9 @@ class Section {
   std::vector<double> get_doubles(const std::string& key, const std::vector<double>& fallback) const;
   /// A child map (an empty section if absent). Marks the key as used.
   Section child(const std::string& key) const;
+  /// A list of maps (empty if absent), each a Section keyed `key[i]`; an
+  /// item that is not a map is a problem. Their keys are checked like any.
+  std::vector<Section> items(const std::string& key) const;
   /// Keys present in this map (for maps keyed by name, e.g. processes).
   std::vector<std::string> keys() const;
   /// Marks a key as used without reading it (handled elsewhere).

@@ -7,7 +7,8 @@
 /// included; the services only map topics to these calls.
 ///
 /// Step k (t_k = k / rate, from the index, never accumulated):
-///   sample(k, stamp_ns)            truth_k = plant.truth(), road_k, frame_k = sensors(truth_k)
+///   sample(k, stamp_ns)            truth_k = plant.truth(), road_k,
+///                                  frame_k = faults(sensors(truth_k), t_k)  (the scenario's faults:)
 ///   advance(fresh, i_sv, bypass)   the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
 ///
 /// The safe state's "actuator disabled" opens the actuator's bypass
@@ -26,6 +27,7 @@
 #include "hil/config/scenario.h"
 #include "hil/core/signals.h"
 #include "hil/model/quarter_car_plant.h"
+#include "hil/model/sensor_faults.h"
 #include "hil/model/sensor_model.h"
 #include "hil/road/road.h"
 #include "hil/sim/safe_state.h"
@@ -58,6 +60,7 @@ class PlantStep {
   double period_s() const noexcept { return dt_; }
   std::size_t step_count() const noexcept { return n_; }
   const SafeStateMachine& safe() const noexcept { return safe_; }
+  const model::SensorFaults& sensor_faults() const noexcept { return faults_; }
   SafeMode mode() const noexcept { return safe_.mode(); }
   const model::QuarterCarPlant& active_plant() const noexcept { return active_; }
   /// The plant that integrates now (active, or its passive twin in the safe state).
@@ -75,6 +78,7 @@ class PlantStep {
   model::QuarterCarPlant passive_;
   bool bypass_physical_;  ///< the safe state opens the bypass instead of switching to the twin
   model::SensorModel sensors_;
+  model::SensorFaults faults_;
   SafeStateMachine safe_;
   double dt_;
   std::size_t n_;
