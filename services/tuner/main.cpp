@@ -98,14 +98,16 @@ class TunerService {
     const hil::PlantState& s = state_.front();
     const std::uint64_t k = s.stamp.frame_seq;
     const hil::Gains g = tuner_->update(s, demand_.front(), command_.front());
-    shell_.note_rejection(reject_, hil::rig::check_state(s), k, s.reject_mask);
+    // Counted per reason, not as a held cycle: the tuner still steps on an
+    // invalid state (TunerStage holds its gains on non-finite input itself).
+    rt_.stats().reject(hil::rig::check_state(s));
     tr::to_idl(g, gains_idl_);
     shell_.publish(gains_w_, gains_idl_, k, s.stamp, t0, delay_);
     hil::rig::pop_fronts(state_, demand_, command_);
   }
 
   void report() {
-    hil::rig::warn_new_rejections(reject_, "gains");
+    hil::rig::warn_new_rejections(reject_, "nothing");
     if (tuner_ && tuner_->tuner().rejected_count() != reported_rejects_) {
       reported_rejects_ = tuner_->tuner().rejected_count();
       spdlog::warn("tuner held its gains on {} non-finite input/output(s) in total", reported_rejects_);

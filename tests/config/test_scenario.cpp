@@ -194,8 +194,40 @@ TEST_F(FaultsFile, BadItemsNameTheirKey) {
   EXPECT_NE(overlap.find("faults[1].kind"), std::string::npos) << overlap;
   EXPECT_NE(overlap.find("overlaps faults[0]"), std::string::npos) << overlap;
   EXPECT_NE(error_of("  - 3\n").find("faults[0]"), std::string::npos);
-  std::string not_a_list = error_of(" {kind: offset}\n");
-  EXPECT_NE(not_a_list.find("faults"), std::string::npos) << not_a_list;
+  const std::string not_a_list = error_of(" {kind: offset}\n");
+  EXPECT_NE(not_a_list.find("must be a list"), std::string::npos) << not_a_list;
+  // What a kind needs is required, what it does not use is refused.
+  EXPECT_NE(error_of("  - {kind: gain, channel: body_accel}\n").find("faults[0].value"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: spikes, channel: body_accel, value: 1}\n").find("faults[0].period_s"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {kind: stuck, channel: body_accel, value: 1}\n").find("faults[0].value"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: body_accel, value: 1, period_s: 1}\n").find("faults[0].period_s"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: body_accel, value: 1, start_s: 99}\n").find("faults[0].start_s"),
+            std::string::npos)
+      << "a fault after the run's end";
+}
+
+TEST_F(FaultsFile, AnEmptyListAndANullOneAreNoFaults) {
+  EXPECT_EQ(error_of(" []\n"), "");
+  EXPECT_TRUE(scenario_.sensor_faults.empty());
+  EXPECT_EQ(error_of(""), "") << "faults: with every item commented out";
+  EXPECT_TRUE(scenario_.sensor_faults.empty());
+}
+
+TEST_F(FaultsFile, ListItemsCannotBeOverriddenOneByOne) {
+  ASSERT_EQ(error_of("  - {kind: offset, channel: body_accel, value: 1}\n"), "");
+  const std::string path = (dir_ / "s.yaml").string();
+  try {
+    (void)load_scenario(path, {"faults[0].value=2"});
+    ADD_FAILURE() << "a --set into a list item was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("set the whole list"), std::string::npos) << e.what();
+  }
+  const Scenario sc = load_scenario(path, {"faults=[{kind: offset, channel: body_accel, value: 2}]"});
+  ASSERT_EQ(sc.sensor_faults.size(), 1U);
+  EXPECT_EQ(sc.sensor_faults[0].value, 2.0);
 }
 
 }  // namespace

@@ -77,6 +77,17 @@ class Lockstep : public RigProcessTest {
     std::vector<run::RunRow> ref;
     sim::Simulator simulator(rig.scenario);
     simulator.run([&](const run::RunRow& r) { ref.push_back(r); });
+    if (sensor_faults > 0) {
+      // ... and the faults acted: without them the run is another one.
+      config::Scenario clean = rig.scenario;
+      clean.sensor_faults.clear();
+      std::vector<run::RunRow> unfaulted;
+      sim::Simulator(clean).run([&](const run::RunRow& r) { unfaulted.push_back(r); });
+      ASSERT_EQ(unfaulted.size(), ref.size());
+      std::size_t differ = 0;
+      for (std::size_t k = 0; k < ref.size(); ++k) differ += ref[k].z_s_m != unfaulted[k].z_s_m ? 1 : 0;
+      EXPECT_GT(differ, 100U) << "the faults changed nothing";
+    }
     ASSERT_EQ(rows.size(), ref.size());
     std::size_t first_bad = rows.size();
     for (std::size_t k = 0; k < rows.size() && first_bad == rows.size(); ++k) {

@@ -346,7 +346,7 @@ TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
   const auto dir = temp_dir("foreign_reader");
   (void)recording_rig(dir, "");
   Process p(launch((dir / "rig.yaml").string(), 219,
-                   {"--set", "scenario.duration=5", "--progress", "0.1", "--out", (dir / "rig.csv").string()}),
+                   {"--set", "scenario.duration=5", "--progress", "0.05", "--out", (dir / "rig.csv").string()}),
             dir / "launch.log");
   ASSERT_TRUE(p.wait_for_output("progress: step", 60s)) << p.output();
   // The foreign reader joins the running rig (before it, it would fill the
@@ -354,7 +354,7 @@ TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
   Process monitor({bin("hil-monitor"), "--rig", (dir / "rig.yaml").string(), "--set", "domain_id=219", "--reliable",
                    "--log-level", "warn"},
                   dir / "monitor.log");
-  // Stopped in the run's last 150 steps, when every rig writer has long
+  // Stopped in the run's last 200 steps, when every rig writer has long
   // matched it and each still has samples for it to acknowledge: a reliable
   // reader that stops acknowledging can also stall a Fast DDS 2.9.1 writer
   // mid-run (docs/architecture.md, twice in CI when stopped 1.5 s and 1 s
@@ -363,7 +363,7 @@ TEST(Launch, ForeignReaderDoesNotHoldTheShutdown) {
     const auto at = out.rfind("progress: step ");
     return at == std::string::npos ? 0L : std::stol(out.substr(at + 15));
   };
-  for (int i = 0; i < 1200 && step_of(p.output()) < 4850 && p.running(); ++i) std::this_thread::sleep_for(50ms);
+  for (int i = 0; i < 1200 && step_of(p.output()) < 4800 && p.running(); ++i) std::this_thread::sleep_for(50ms);
   monitor.signal(SIGSTOP);
   // Stopped before the end, or the test checks nothing.
   EXPECT_EQ(p.output().find("finished 5000 steps"), std::string::npos) << "stopped after the run\n" << p.output();

@@ -174,13 +174,15 @@ namespace {
 // A process leaving the domain removes the domain's port families that no
 // other live process uses (its own use does not count: it has deleted its
 // participants), and nothing else: not a port another process holds, not
-// another domain's port, not a segment.
+// one written in the last 2 s, not another domain's port, not a segment.
 TEST_F(ShmSweepTest, RemoveDeadPortsTakesOnlyThisDomainsPortsNoOtherProcessUses) {
   for (const char* f : {"fastrtps_port7410", "sem.fastrtps_port7410_mutex", "fastrtps_port7411",
                         "sem.fastrtps_port7411_mutex", "fastrtps_port7412", "fastrtps_port7660",
                         "sem.fastrtps_port7660_mutex", "fastrtps_abcd", "fastrtps_abcd_el"}) {
     touch(f);
+    fs::last_write_time(dir_ / f, fs::file_time_type::clock::now() - std::chrono::seconds(10));
   }
+  touch("fastrtps_port7414");  // just written: a process joining the domain now, left alone
   hold_open("fastrtps_port7411");  // a live listener of domain 0 (forked first: it inherits no descriptor)
   const int own = ::open((dir_ / "fastrtps_port7412").c_str(), O_RDONLY);  // this process: does not count
   ASSERT_GE(own, 0);
@@ -189,7 +191,7 @@ TEST_F(ShmSweepTest, RemoveDeadPortsTakesOnlyThisDomainsPortsNoOtherProcessUses)
   EXPECT_EQ(std::set<std::string>(removed.begin(), removed.end()),
             (std::set<std::string>{"fastrtps_port7410", "sem.fastrtps_port7410_mutex", "fastrtps_port7412"}));
   for (const char* f : {"fastrtps_port7411", "sem.fastrtps_port7411_mutex", "fastrtps_port7660",
-                        "sem.fastrtps_port7660_mutex", "fastrtps_abcd", "fastrtps_abcd_el"}) {
+                        "sem.fastrtps_port7660_mutex", "fastrtps_abcd", "fastrtps_abcd_el", "fastrtps_port7414"}) {
     EXPECT_TRUE(exists(f)) << f;
   }
 }

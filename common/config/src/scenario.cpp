@@ -101,6 +101,15 @@ void read_faults(const Section& top, std::vector<model::SensorFault>& out) {
     fault.duration_s = f.get_double("duration_s", fault.duration_s);
     fault.value = f.get_double("value", fault.value);
     fault.period_s = f.get_double("period_s", fault.period_s);
+    // A key a kind needs is required (a gain fault without its value would
+    // zero the channel), and one it does not use is an error, not ignored.
+    using K = model::SensorFaultKind;
+    const bool wants_value = fault.kind != K::stuck && fault.kind != K::non_finite;
+    const bool wants_period = fault.kind == K::spikes;
+    if (wants_value && !f.has("value")) f.add_problem("value", "(absent)", "is required by a " + kind + " fault");
+    if (!wants_value && f.has("value")) f.add_problem("value", "", "a " + kind + " fault takes no value");
+    if (wants_period && !f.has("period_s")) f.add_problem("period_s", "(absent)", "is required by a spikes fault");
+    if (!wants_period && f.has("period_s")) f.add_problem("period_s", "", "only a spikes fault has a period");
     out.push_back(fault);
   }
 }
@@ -350,6 +359,10 @@ Problems Scenario::validate() const {
   add(plant.validate());
   add(sensors.validate());
   add(model::validate_sensor_faults(sensor_faults));
+  for (std::size_t i = 0; i < sensor_faults.size(); ++i) {
+    require(p, !(sensor_faults[i].start_s >= sim.duration_s), "faults[" + std::to_string(i) + "].start_s",
+            sensor_faults[i].start_s, "starts after the run ends (duration " + std::to_string(sim.duration_s) + " s)");
+  }
   add(ingest.validate());
   add(road.validate());
   add(controller.model_error.validate("controller.model_error"));

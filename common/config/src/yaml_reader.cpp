@@ -92,6 +92,11 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   const auto parts = split_dots(key);
   for (const auto& p : parts) {
     if (p.empty()) throw ConfigError("--set " + assignment + ": empty component in key '" + key + "'");
+    if (p.find_first_of("[]") != std::string::npos) {
+      throw ConfigError("--set " + assignment + ": '" + p +
+                        "': a list's items cannot be set one by one; set the whole list, e.g. --set '" +
+                        p.substr(0, p.find('[')) + "=[{...}, {...}]'");
+    }
   }
   // yaml-cpp nodes are handles: walk by reassigning a handle, never by operator= on the node.
   std::vector<YAML::Node> chain{root};
@@ -260,7 +265,7 @@ Section Section::child(const std::string& key) const {
 std::vector<Section> Section::items(const std::string& key) const {
   std::vector<Section> out;
   const YAML::Node n = lookup(key);
-  if (!n) return out;
+  if (!n || n.IsNull()) return out;  // absent, or `key:` with every item commented out
   if (!n.IsSequence()) {
     add_problem(key, scalar_text(n), "must be a list");
     return out;

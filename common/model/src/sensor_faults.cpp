@@ -52,8 +52,8 @@ Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const st
         break;
       case SensorFaultKind::spikes:
         require(p, std::isfinite(f.value), k + "value", f.value, "must be finite (the spike's height)");
-        require(p, std::isfinite(f.period_s) && f.period_s > 0.0, k + "period_s", f.period_s,
-                "must be finite and > 0 (one spike per period)");
+        require(p, std::isfinite(f.period_s) && f.period_s >= 1e-6, k + "period_s", f.period_s,
+                "must be finite and >= 1 us (one spike per period)");
         break;
       case SensorFaultKind::stuck:
       case SensorFaultKind::non_finite:

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -34,6 +35,30 @@ void scan_process(const std::string& proc_dir, const std::string& prefix, std::s
     const auto target = fs::read_symlink(e.path(), ec2);
     if (!ec2) consider(target.string());
   }
+}
+
+/// Every other process's open files can be read here (/proc/<pid>/fd): not so
+/// for another user's processes unless root, nor under hidepid. A sweep of
+/// the whole domain that cannot see every process does not run.
+bool every_process_visible() {
+  std::error_code ec;
+  const std::string self = std::to_string(::getpid());
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.empty() || !std::isdigit(static_cast<unsigned char>(n[0])) || n == self) continue;
+    std::error_code fd_ec;
+    fs::directory_iterator fds(e.path() / "fd", fd_ec);
+    if (fd_ec && fd_ec != std::errc::no_such_file_or_directory) return false;  // ENOENT: it just exited
+  }
+  return !ec;
+}
+
+/// A file written or created in the last `age` (a process joining the domain
+/// right now): not a dead one.
+bool recent(const fs::path& p, std::chrono::seconds age) {
+  std::error_code ec;
+  const auto t = fs::last_write_time(p, ec);
+  return ec || fs::file_time_type::clock::now() - t < age;
 }
 
 }  // namespace
@@ -145,9 +170,13 @@ std::vector<std::string> ShmSweep::sweep() {
 }
 
 std::vector<std::string> ShmSweep::remove_dead_ports() const {
+  if (!every_process_visible()) return {};
   const std::vector<std::string> now = current();  // listed before the users are looked for (sweep())
   std::set<std::string> busy;
   for (const auto& n : in_use(dir_, false)) busy.insert(family_of(n));
+  for (const auto& n : now) {
+    if (recent(fs::path(dir_) / n, std::chrono::seconds(2))) busy.insert(family_of(n));
+  }
   std::vector<std::string> removed;
   for (const auto& n : now) {
     const std::string f = family_of(n);

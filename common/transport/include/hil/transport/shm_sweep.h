@@ -81,7 +81,11 @@ class ShmSweep {
   /// or holds open. Fast DDS removes a port's files when its last user
   /// closes it, and a process that had to end without deleting its
   /// participants (hil::app::ExitDeadline) never closes the ports it wrote
-  /// to, so without this they outlive everyone. @return the names removed
+  /// to, so without this they outlive everyone. Fails closed: nothing is
+  /// removed unless every other process's open files can be read (another
+  /// user's, as non-root, cannot), nor a family with a file changed in the
+  /// last 2 s (a process joining). A process in another PID namespace that
+  /// shares /dev/shm is not seen (as for sweep()). @return the names removed
   std::vector<std::string> remove_dead_ports() const;
 
  private:
