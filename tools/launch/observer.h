@@ -75,9 +75,6 @@ class RigObserver {
   /// RigStatus reports of another rig on the domain (another non-zero rig id,
   /// or a process name this rig does not have), one sentence per process.
   std::vector<std::string> foreign_rigs() const;
-  /// RigStatus writers matched now (before this launch starts anything:
-  /// every one is another rig's process or launcher).
-  std::int32_t status_writers() const noexcept { return status_r_ ? status_r_->matched_writers() : 0; }
   /// The reports as they were when the plant's SHUTDOWN arrived (the run's
   /// own counts, before the shutdown phase); empty if it never did.
   std::map<std::string, ProcessReport> processes_at_end_of_run() const;

@@ -15,7 +15,6 @@ namespace {
 /// How long the launcher listens for another rig's RigStatus before starting
 /// its own processes (local discovery takes well under this).
 constexpr std::chrono::milliseconds kForeignRigLook{500};
-constexpr std::chrono::milliseconds kForeignRigWait{3000};
 /// How often the children's /dev/shm files are noted (for the sweep).
 constexpr std::chrono::milliseconds kShmNotePeriod{500};
 
@@ -220,12 +219,8 @@ void RunPhases::advance(Clock::time_point now) {
 RunOutcome RunPhases::run() {
   const auto t_start = Clock::now();
   // Look before starting anything (and keep looking: advance()).
-  // A RigStatus writer matched but its status not yet in (a loaded machine)
-  // is another rig too: wait for what it says, up to kForeignRigWait.
   const auto look_until = Clock::now() + kForeignRigLook;
-  const auto wait_until = Clock::now() + kForeignRigWait;
-  while (observer_.foreign_rigs().empty() && !app::stop_requested() &&
-         (Clock::now() < look_until || (observer_.status_writers() > 0 && Clock::now() < wait_until))) {
+  while (Clock::now() < look_until && observer_.foreign_rigs().empty() && !app::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   // One seen: the rest of that rig arrives within the same discovery round.
