@@ -70,6 +70,7 @@
 
 #include "hil/core/percentile.h"
 #include "hil/rig/realtime.h"
+#include "hil/transport/shm_sweep.h"
 
 namespace {
 
@@ -274,8 +275,13 @@ pid_t spawn(const std::vector<std::string>& args, int in_fd = -1, int out_fd = -
   return pid;
 }
 
-/// SIGTERM, then SIGKILL for any that is still there after 5 s.
+/// SIGTERM, then SIGKILL for any that is still there after 5 s (Fast DDS's
+/// teardown can hang on a loaded machine); what a killed child left in
+/// /dev/shm is removed once every child is gone (the caller has deleted its
+/// own participant by then).
 void stop_children(const std::vector<pid_t>& pids) {
+  hil::transport::ShmSweep shm(static_cast<std::uint32_t>(g_domain));
+  for (pid_t p : pids) shm.note_process(p);
   for (pid_t p : pids) kill(p, SIGTERM);
   const auto until = Clock::now() + std::chrono::seconds(5);
   for (pid_t p : pids) {
@@ -288,6 +294,7 @@ void stop_children(const std::vector<pid_t>& pids) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  for (const auto& f : shm.sweep()) std::fprintf(stderr, "bench_dds: removed /dev/shm/%s (a killed child's)\n", f.c_str());
 }
 
 void report(benchmark::State& state, std::vector<std::int64_t>& rtt, std::uint64_t timeouts) {

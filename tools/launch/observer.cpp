@@ -167,6 +167,10 @@ double RigObserver::loop_wall_s() const noexcept {
   return std::chrono::duration<double>(last_row_ - first_row_).count();
 }
 
+bool RigObserver::ready_for_plant() const noexcept {
+  return !latency_r_ || latency_r_->matched_writers() >= 1;
+}
+
 std::optional<LatencyStats> RigObserver::latency() const {
   if (!latency_r_) return std::nullopt;
   std::lock_guard lock(mutex_);

@@ -68,6 +68,11 @@ class RigObserver {
   void stop(std::chrono::milliseconds drain);
 
   bool collecting() const noexcept { return collector_ != nullptr; }
+  /// Every reader the plant must not start before has matched its writer:
+  /// with loop_latency, the latency reader (a bystander nobody waits for:
+  /// matched late on a loaded machine, it lost every cycle of a 1 s run).
+  /// The collector has its own handshake (run_collector.h). True if none.
+  bool ready_for_plant() const noexcept;
   /// A RigCommand SHUTDOWN was seen (the plant finished the scenario), and its argument.
   bool shutdown_seen() const noexcept { return shutdown_seen_.load(); }
   std::string shutdown_reason() const;

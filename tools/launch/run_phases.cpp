@@ -216,6 +216,31 @@ void RunPhases::advance(Clock::time_point now) {
   }
 }
 
+void RunPhases::start_child(std::size_t i) {
+  sup_.start(i);
+  spdlog::info("started {} (pid {}): {}", plan_.children[i].name, sup_.children()[i].pid, plan_.children[i].path);
+}
+
+// Bounded by timing.match_timeout_s (how long the processes wait for each
+// other); a child's exit meanwhile is handled as in the run.
+void RunPhases::wait_until_observer_ready() {
+  if (plan_.plant_name.empty() || observer_.ready_for_plant()) return;
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(plan_.rig.timing.match_timeout_s));
+  while (!observer_.ready_for_plant()) {
+    if (phase_ != Phase::running || app::stop_requested()) return;
+    if (Clock::now() >= until) {
+      spdlog::warn("the launcher's loop-latency reader has not matched the valve command's writer within {} s "
+                   "(timing.match_timeout_s): starting the plant anyway; the first cycles may have no latency",
+                   plan_.rig.timing.match_timeout_s);
+      return;
+    }
+    const auto now = Clock::now();
+    for (const auto& ev : sup_.poll(std::chrono::milliseconds(10))) on_exit(ev, now);
+    restart_due(now);
+  }
+}
+
 RunOutcome RunPhases::run() {
   const auto t_start = Clock::now();
   // Look before starting anything (and keep looking: advance()).
@@ -229,10 +254,14 @@ RunOutcome RunPhases::run() {
   if (!foreign_reported_) {
     observer_.start();  // refused: the other rig's rows are not ours to collect
     try {
+      // The plant last, once the launcher's own bystander readers hear the loop.
+      const auto is_plant = [&](std::size_t i) { return plan_.children[i].name == plan_.plant_name; };
       for (std::size_t i = 0; i < plan_.children.size(); ++i) {
-        sup_.start(i);
-        spdlog::info("started {} (pid {}): {}", plan_.children[i].name, sup_.children()[i].pid,
-                     plan_.children[i].path);
+        if (!is_plant(i)) start_child(i);
+      }
+      wait_until_observer_ready();
+      for (std::size_t i = 0; i < plan_.children.size(); ++i) {
+        if (is_plant(i) && phase_ == Phase::running) start_child(i);
       }
     } catch (const std::exception& e) {
       outcome_.failures.push_back(std::string("cannot start every process: ") + e.what());

@@ -55,6 +55,8 @@ class RunPhases {
   enum class Phase { running, finishing, stopping };
 
   bool another_rig_seen();
+  void start_child(std::size_t i);
+  void wait_until_observer_ready();
   void enter_stopping(const std::string& why);
   void enter_finishing(const std::string& why);
   void on_exit(const ExitEvent& ev, Clock::time_point now);
