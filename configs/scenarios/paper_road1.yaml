@@ -13,7 +13,10 @@ road:
 controller:
   mode: fixed
   gains_preset: recommended
-# Sensor faults (docs/model.md §3; kinds stuck, offset, drift, gain, noise,
-# spikes, non_finite), e.g. the body accelerometer stuck from 2 s for 0.5 s:
+# Faults (docs/model.md §3): sensor kinds stuck, offset, drift, gain, noise,
+# spikes, non_finite on a channel; actuator kinds spool_stuck, valve_gain,
+# supply_pressure [Pa], leakage [1/s], bypass_stuck. E.g. the body
+# accelerometer stuck from 2 s for 0.5 s, and the supply at half from 4 s:
 # faults:
 #   - {kind: stuck, channel: body_accel, start_s: 2.0, duration_s: 0.5}
+#   - {kind: supply_pressure, start_s: 4.0, value: 5.17e6}

@@ -209,6 +209,50 @@ TEST_F(FaultsFile, BadItemsNameTheirKey) {
       << "a fault after the run's end";
 }
 
+TEST_F(FaultsFile, SensorAndActuatorFaultsMixInOneListAndKeepTheirItemKeys) {
+  ASSERT_EQ(error_of("  - {kind: valve_gain, start_s: 0.5, duration_s: 1, value: 0.4}\n"
+                     "  - {kind: offset, channel: body_accel, value: 0.2}\n"
+                     "  - {kind: spool_stuck, start_s: 2}\n"
+                     "  - {kind: supply_pressure, start_s: 1, value: 5e6}\n"),
+            "");
+  ASSERT_EQ(scenario_.actuator_faults.size(), 3U);
+  ASSERT_EQ(scenario_.sensor_faults.size(), 1U);
+  EXPECT_EQ(scenario_.actuator_faults[0].kind, model::ActuatorFaultKind::valve_gain);
+  EXPECT_EQ(scenario_.actuator_faults[0].value, 0.4);
+  EXPECT_EQ(scenario_.actuator_faults[1].kind, model::ActuatorFaultKind::spool_stuck);
+  EXPECT_TRUE(std::isinf(scenario_.actuator_faults[1].duration_s));
+  EXPECT_EQ(scenario_.actuator_faults[2].value, 5e6);
+  EXPECT_EQ(scenario_.actuator_fault_keys, (std::vector<std::string>{"faults[0]", "faults[2]", "faults[3]"}));
+  EXPECT_EQ(scenario_.sensor_fault_keys, (std::vector<std::string>{"faults[1]"}));
+  // Errors name the item's place in the file, not its place among its kind.
+  const std::string overlap = error_of("  - {kind: offset, channel: body_accel, value: 0.2}\n"
+                                       "  - {kind: leakage, value: 5}\n"
+                                       "  - {kind: stuck, channel: body_vel}\n"
+                                       "  - {kind: leakage, start_s: 1, value: 9}\n");
+  EXPECT_NE(overlap.find("faults[3].kind"), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("overlaps faults[1]"), std::string::npos) << overlap;
+  EXPECT_NE(error_of("  - {kind: stuck, channel: body_vel}\n  - {kind: valve_gain, value: 2}\n").find("faults[1].value"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {kind: offset, channel: body_vel, value: 1}\n  - {kind: offset, channel: body_vel, value: 1, "
+                     "start_s: 50}\n  - {kind: leakage, value: 1, start_s: 50}\n")
+                .find("faults[2].start_s"),
+            std::string::npos)
+      << "an actuator fault after the run's end";
+}
+
+TEST_F(FaultsFile, ActuatorFaultsRefuseWhatTheyDoNotUse) {
+  EXPECT_NE(error_of("  - {kind: valve_gain, channel: body_accel, value: 0.5}\n").find("faults[0].channel"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {kind: valve_gain}\n").find("faults[0].value"), std::string::npos) << "value required";
+  EXPECT_NE(error_of("  - {kind: spool_stuck, value: 0.001}\n").find("faults[0].value"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: leakage, value: 3, period_s: 1}\n").find("faults[0].period_s"), std::string::npos);
+  EXPECT_NE(error_of("  - {kind: supply_pressure, value: 2e7}\n").find("faults[0].value"), std::string::npos)
+      << "above the nominal supply";
+  const std::string no_bypass = error_of("  - {kind: bypass_stuck, value: 1}\nactuator: {bypass: {enabled: false}}\n");
+  EXPECT_NE(no_bypass.find("faults[0].kind"), std::string::npos) << no_bypass;
+  EXPECT_NE(no_bypass.find("needs a bypass"), std::string::npos) << no_bypass;
+}
+
 TEST_F(FaultsFile, AnEmptyListAndANullOneAreNoFaults) {
   EXPECT_EQ(error_of(" []\n"), "");
   EXPECT_TRUE(scenario_.sensor_faults.empty());

@@ -22,7 +22,7 @@ class Lockstep : public RigProcessTest {
   /// Runs the default rig with `sets` (plus the domain, one observer, a
   /// short duration) and compares with hil sim given `sim_sets`.
   void run_and_compare(std::uint32_t domain_id, std::vector<std::string> scenario_sets,
-                       std::size_t sensor_faults = 0) {
+                       std::size_t faults = 0) {
     const std::string rig_file = source_path("configs/rigs/default.yaml");
     std::vector<std::string> sets{this->domain(static_cast<int>(domain_id)), "timing.observers=1",
                                   "timing.status_period_s=0.2", "scenario.duration=1.5"};
@@ -34,7 +34,7 @@ class Lockstep : public RigProcessTest {
     sets = with(sets, loopback());
     const RigConfig rig = load_rig(rig_file, sets);
     ASSERT_EQ(rig.step_count(), 1500U);
-    ASSERT_EQ(rig.scenario.sensor_faults.size(), sensor_faults);
+    ASSERT_EQ(rig.scenario.sensor_faults.size() + rig.scenario.actuator_faults.size(), faults);
 
     const std::string rig_csv = dir_ + "/rig.csv";
     std::vector<run::RunRow> rows;
@@ -77,10 +77,11 @@ class Lockstep : public RigProcessTest {
     std::vector<run::RunRow> ref;
     sim::Simulator simulator(rig.scenario);
     simulator.run([&](const run::RunRow& r) { ref.push_back(r); });
-    if (sensor_faults > 0) {
+    if (faults > 0) {
       // ... and the faults acted: without them the run is another one.
       config::Scenario clean = rig.scenario;
       clean.sensor_faults.clear();
+      clean.actuator_faults.clear();
       std::vector<run::RunRow> unfaulted;
       sim::Simulator(clean).run([&](const run::RunRow& r) { unfaulted.push_back(r); });
       ASSERT_EQ(unfaulted.size(), ref.size());
@@ -115,12 +116,17 @@ TEST_F(Lockstep, PassiveEqualsSimBitForBit) { run_and_compare(151, {"controller.
 
 // A fault campaign (issue 17) of the plant side: the rig and hil sim take the
 // same faulted frames, so the runs stay equal bit for bit (noise seeded).
-TEST_F(Lockstep, SensorFaultsEqualSimBitForBit) {
+TEST_F(Lockstep, FaultsEqualSimBitForBit) {
   run_and_compare(161, {"faults=[{kind: offset, channel: body_accel, start_s: 0.3, duration_s: 0.4, value: 0.8}, "
                         "{kind: stuck, channel: wheel_disp, start_s: 0.5, duration_s: 0.2}, "
                         "{kind: noise, channel: body_vel, start_s: 0.1, value: 0.01}, "
-                        "{kind: spikes, channel: actuator_force, start_s: 0.2, period_s: 0.1, value: 300}]"},
-                  4);
+                        "{kind: spikes, channel: actuator_force, start_s: 0.2, period_s: 0.1, value: 300}, "
+                        "{kind: spool_stuck, start_s: 0.25, duration_s: 0.05}, "
+                        "{kind: valve_gain, start_s: 0.4, duration_s: 0.3, value: 0.5}, "
+                        "{kind: supply_pressure, start_s: 0.9, duration_s: 0.3, value: 6e6}, "
+                        "{kind: leakage, start_s: 1.0, value: 20}, "
+                        "{kind: bypass_stuck, start_s: 1.2, duration_s: 0.1, value: 0.3}]"},
+                  9);
 }
 
 // The type-2 tuner in its own process: gains stamped k reach both

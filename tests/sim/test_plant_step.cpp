@@ -188,5 +188,81 @@ TEST(PlantStep, SensorFaultsChangeTheFrameInTheirWindowOnly) {
   EXPECT_GT(changed, 90U) << "the body moves: a stuck sensor differs from the live one";
 }
 
+// Actuator faults act in the plant side of the step, on the plant. A supply
+// pressure of 30 % from 0.3 s to 0.7 s under a bang-bang valve: |f_a| stays
+// within the new P_s A_p in every frame of the window (and reaches it), and
+// exceeds it outside, where the supply is whole.
+TEST(PlantStep, SupplyPressureDropBoundsTheForceByTheNewSupply) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const config::Scenario sc = config::load_scenario(
+      file, {"duration=1.0", "faults=[{kind: supply_pressure, start_s: 0.3, duration_s: 0.4, value: 3102750}]"});
+  ASSERT_EQ(sc.actuator_faults.size(), 1U);
+  const double bound_n = 3102750.0 * sc.plant.actuator.A_p_m2;
+  ASSERT_NEAR(bound_n, 0.3 * sc.plant.actuator.force_limit_n(), 1e-6);
+  PlantStep step(sc, SafeStateConfig{});
+  double in_max = 0.0, out_max = 0.0;
+  for (std::uint64_t k = 0; k < step.step_count(); ++k) {
+    PlantTruth truth;
+    SensorFrame frame;
+    step.sample(k, static_cast<std::int64_t>(k) * 1'000'000, truth, frame);
+    const bool in_window = k >= 300 && k < 700;
+    (in_window ? in_max : out_max) = std::max(in_window ? in_max : out_max, std::abs(truth.f_a_n));
+    if (in_window) {
+      ASSERT_LE(std::abs(truth.f_a_n), bound_n) << "frame " << k;
+    }
+    const double stroke = sc.plant.actuator.spool_stroke_m;
+    (void)step.advance(true, (k / 125) % 2 == 0 ? stroke : -stroke);  // ±full stroke at 4 Hz
+  }
+  EXPECT_GT(in_max, 0.95 * bound_n) << "the valve pushes the force to the lower supply's limit";
+  EXPECT_GT(out_max, 1.5 * bound_n) << "outside the window the whole supply is there";
+}
+
+// A stuck spool holds its position bit for bit while the commands go on; a
+// bypass stuck closed stays closed when the safe state asks it to open; one
+// stuck open opens with its lag, o(t) = 1 + (o(t0) − 1) e^{−(t − t0)/τ_b}, under a
+// controller asking it closed.
+TEST(PlantStep, StuckSpoolAndStuckBypassIgnoreTheirCommands) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const config::Scenario sc = config::load_scenario(
+      file, {"duration=1.0", "faults=[{kind: spool_stuck, start_s: 0.2, duration_s: 0.1},"
+                             " {kind: bypass_stuck, start_s: 0.5, duration_s: 0.2, value: 0},"
+                             " {kind: bypass_stuck, start_s: 0.8, value: 1}]"});
+  ASSERT_EQ(sc.actuator_faults.size(), 3U);
+  SafeStateConfig safe;
+  safe.max_missed_commands = 3;
+  safe.hold_s = 0.02;
+  PlantStep step(sc, safe);
+  const double tau_b = sc.plant.bypass.time_constant_s;
+  double x_sp_stuck = 0.0, last_cmd = 0.0, o_800 = 0.0;
+  std::size_t safe_frames_closed = 0;
+  for (std::uint64_t k = 0; k < step.step_count(); ++k) {
+    PlantTruth truth;
+    SensorFrame frame;
+    step.sample(k, static_cast<std::int64_t>(k) * 1'000'000, truth, frame);
+    if (k == 200) x_sp_stuck = truth.x_sp_m;
+    if (k > 200 && k <= 300) {
+      ASSERT_EQ(truth.x_sp_m, x_sp_stuck) << "frame " << k;
+      ASSERT_EQ(truth.i_sv_applied_m, last_cmd) << "the valve was still given its command";
+    }
+    if (k >= 501 && k < 700) {
+      ASSERT_EQ(truth.bypass_opening, 0.0) << "stuck closed, frame " << k;
+      if (step.mode() == SafeMode::passive) ++safe_frames_closed;
+    }
+    if (k == 800) o_800 = truth.bypass_opening;
+    if (k > 800) {
+      const double t = static_cast<double>(k - 800) * 1e-3;
+      ASSERT_NEAR(truth.bypass_opening, 1.0 + (o_800 - 1.0) * std::exp(-t / tau_b), 1e-12) << "frame " << k;
+    }
+    // Commands: a sine on the spool; none from 0.5 s to 0.7 s (the safe state
+    // would open the bypass), the bypass asked closed throughout.
+    const bool fresh = !(k >= 500 && k < 700);
+    last_cmd = 0.5 * sc.plant.actuator.spool_stroke_m * std::sin(2 * M_PI * 5.0 * static_cast<double>(k) * 1e-3);
+    (void)step.advance(fresh, last_cmd, 0.0);
+  }
+  EXPECT_NE(x_sp_stuck, 0.0);
+  EXPECT_GT(safe_frames_closed, 100U) << "the safe state was entered and could not open the bypass";
+}
+
+
 }  // namespace
 }  // namespace hil::sim

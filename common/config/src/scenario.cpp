@@ -79,19 +79,44 @@ void read_sensors(const Section& s, model::SensorParams& p) {
   }
 }
 
-/// `faults:` of the sensor kinds (model::SensorFault; issue 17).
-void read_faults(const Section& top, std::vector<model::SensorFault>& out) {
+/// `faults:` (issue 17): each item a sensor fault (model::SensorFault, on a
+/// channel) or an actuator fault (model::ActuatorFault), by its kind.
+void read_faults(const Section& top, Scenario& sc) {
   std::vector<std::string> kinds;
   for (std::size_t i = 0; i < model::kSensorFaultKindCount; ++i) {
     kinds.emplace_back(model::to_string(static_cast<model::SensorFaultKind>(i)));
   }
+  for (std::size_t i = 0; i < model::kActuatorFaultKindCount; ++i) {
+    kinds.emplace_back(model::to_string(static_cast<model::ActuatorFaultKind>(i)));
+  }
   std::vector<std::string> channels;
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) channels.emplace_back(model::channel_name(static_cast<SensorChannel>(i)));
+  std::size_t item = 0;
   for (const Section& f : top.items("faults")) {
-    model::SensorFault fault;
+    const std::string key = "faults[" + std::to_string(item++) + "]";
     if (!f.has("kind")) f.add_problem("kind", "(absent)", "is required: one of the fault kinds");
-    if (!f.has("channel")) f.add_problem("channel", "(absent)", "is required: the sensor channel");
     const std::string kind = f.get_choice("kind", "offset", kinds);
+    // A key a kind needs is required (a gain fault without its value would
+    // zero the channel), and one it does not use is an error, not ignored.
+    auto value_rule = [&](bool wants_value) {
+      if (wants_value && !f.has("value")) f.add_problem("value", "(absent)", "is required by a " + kind + " fault");
+      if (!wants_value && f.has("value")) f.add_problem("value", "", "a " + kind + " fault takes no value");
+    };
+    if (const auto ak = model::actuator_fault_kind(kind)) {
+      model::ActuatorFault fault;
+      fault.kind = *ak;
+      if (f.has("channel")) f.add_problem("channel", "", "a " + kind + " fault acts on the actuator, not on a sensor channel");
+      if (f.has("period_s")) f.add_problem("period_s", "", "only a spikes fault has a period");
+      fault.start_s = f.get_double("start_s", fault.start_s);
+      fault.duration_s = f.get_double("duration_s", fault.duration_s);
+      fault.value = f.get_double("value", fault.value);
+      value_rule(fault.kind != model::ActuatorFaultKind::spool_stuck);
+      sc.actuator_faults.push_back(fault);
+      sc.actuator_fault_keys.push_back(key);
+      continue;
+    }
+    model::SensorFault fault;
+    if (!f.has("channel")) f.add_problem("channel", "(absent)", "is required: the sensor channel");
     const std::string channel = f.get_choice("channel", "body_accel", channels);
     fault.kind = model::sensor_fault_kind(kind).value_or(model::SensorFaultKind::offset);
     for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
@@ -101,16 +126,13 @@ void read_faults(const Section& top, std::vector<model::SensorFault>& out) {
     fault.duration_s = f.get_double("duration_s", fault.duration_s);
     fault.value = f.get_double("value", fault.value);
     fault.period_s = f.get_double("period_s", fault.period_s);
-    // A key a kind needs is required (a gain fault without its value would
-    // zero the channel), and one it does not use is an error, not ignored.
     using K = model::SensorFaultKind;
-    const bool wants_value = fault.kind != K::stuck && fault.kind != K::non_finite;
+    value_rule(fault.kind != K::stuck && fault.kind != K::non_finite);
     const bool wants_period = fault.kind == K::spikes;
-    if (wants_value && !f.has("value")) f.add_problem("value", "(absent)", "is required by a " + kind + " fault");
-    if (!wants_value && f.has("value")) f.add_problem("value", "", "a " + kind + " fault takes no value");
     if (wants_period && !f.has("period_s")) f.add_problem("period_s", "(absent)", "is required by a spikes fault");
     if (!wants_period && f.has("period_s")) f.add_problem("period_s", "", "only a spikes fault has a period");
-    out.push_back(fault);
+    sc.sensor_faults.push_back(fault);
+    sc.sensor_fault_keys.push_back(key);
   }
 }
 
@@ -358,10 +380,16 @@ Problems Scenario::validate() const {
   auto add = [&p](const Problems& more) { p.insert(p.end(), more.begin(), more.end()); };
   add(plant.validate());
   add(sensors.validate());
-  add(model::validate_sensor_faults(sensor_faults));
-  for (std::size_t i = 0; i < sensor_faults.size(); ++i) {
-    require(p, !(sensor_faults[i].start_s >= sim.duration_s), "faults[" + std::to_string(i) + "].start_s",
-            sensor_faults[i].start_s, "starts after the run ends (duration " + std::to_string(sim.duration_s) + " s)");
+  add(model::validate_sensor_faults(sensor_faults, sensor_fault_keys));
+  add(model::validate_actuator_faults(actuator_faults, plant, actuator_fault_keys));
+  const auto check_start = [&](double start_s, const std::vector<std::string>& keys, std::size_t i) {
+    const std::string key = (i < keys.size() ? keys[i] : "faults[" + std::to_string(i) + "]") + ".start_s";
+    require(p, !(start_s >= sim.duration_s), key, start_s,
+            "starts after the run ends (duration " + std::to_string(sim.duration_s) + " s)");
+  };
+  for (std::size_t i = 0; i < sensor_faults.size(); ++i) check_start(sensor_faults[i].start_s, sensor_fault_keys, i);
+  for (std::size_t i = 0; i < actuator_faults.size(); ++i) {
+    check_start(actuator_faults[i].start_s, actuator_fault_keys, i);
   }
   add(ingest.validate());
   add(road.validate());
@@ -411,7 +439,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& where, const 
   read_road(road, base_dir, sc.road, reader);
   read_road_filter(road.child("filter"), sc.plant.road_filter);
   read_sensors(top.child("sensors"), sc.sensors);
-  read_faults(top, sc.sensor_faults);
+  read_faults(top, sc);
   read_ingest(top.child("ingest"), sc.ingest);
   read_controller(top.child("controller"), base_dir, sc.controller);
 

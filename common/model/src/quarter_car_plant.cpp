@@ -62,7 +62,10 @@ constexpr double kRk4StableRateStep = 2.0;
 }  // namespace
 
 QuarterCarPlant::QuarterCarPlant(const PlantParams& params, const road::Road& road)
-    : params_(params), coeff_((throw_if_any(params.validate(), "plant parameters"), params)), road_(&road) {
+    : params_(params),
+      coeff_((throw_if_any(params.validate(), "plant parameters"), params)),
+      road_(&road),
+      condition_(ActuatorCondition::nominal(params.actuator)) {
   base_step_s_ = params_.integrator.max_step_s;
   if (coeff_.blow_off && params_.actuator_active) {
     base_step_s_ = std::min(base_step_s_, kRk4StableRateStep / coeff_.relief_gain);
@@ -70,7 +73,21 @@ QuarterCarPlant::QuarterCarPlant(const PlantParams& params, const road::Road& ro
   reset();
 }
 
+void QuarterCarPlant::set_actuator_condition(const ActuatorCondition& c) noexcept {
+  const ActuatorParams& a = params_.actuator;
+  condition_ = c;
+  // The same products as PlantCoefficients' (so the nominal condition is the
+  // built plant bit for bit); the relief keeps its nominal crack force.
+  coeff_.gamma_sqrt_A_p = c.flow_gain * (a.gamma * std::sqrt(a.A_p_m2));
+  coeff_.force_limit = c.supply_pressure_pa * a.A_p_m2;
+  coeff_.beta = c.beta_per_s;
+  if (params_.actuator_active) x_[kFa] = std::clamp(x_[kFa], -coeff_.force_limit, coeff_.force_limit);
+  set_bypass_command(bypass_request_);
+}
+
 void QuarterCarPlant::set_bypass_command(double opening) noexcept {
+  bypass_request_ = opening;
+  if (condition_.bypass_command) opening = *condition_.bypass_command;
   bypass_cmd_ = std::isnan(opening) ? 1.0 : std::clamp(opening, 0.0, 1.0);
   // A command below the seat opening cannot lift the poppet: closed.
   if (bypass_cmd_ < params_.bypass.seat_opening) bypass_cmd_ = 0.0;
@@ -87,7 +104,7 @@ void QuarterCarPlant::reset(double t0_s) {
   x_v_ = 0.0;
   t_s_ = t0_s;
   i_sv_applied_m_ = 0.0;
-  bypass_cmd_ = 0.0;
+  set_bypass_command(0.0);
   bypass_opening_ = 0.0;
   road_now_ = road_->sample(t0_s);
   if (params_.road_filter.enabled) {
@@ -132,8 +149,9 @@ void QuarterCarPlant::advance(double i_sv_m, double dt_s) { advance_to(i_sv_m, t
 
 void QuarterCarPlant::advance_to(double i_sv_m, double t_end_s) {
   i_sv_applied_m_ = i_sv_m;
-  // Eq. (3)'s command clipped to the stroke once: it is held over the whole advance.
-  const double i_sv = std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
+  // Eq. (3)'s command clipped to the stroke once: it is held over the whole
+  // advance. A stuck spool is "commanded" where it is: ẋ_sp = 0 exactly.
+  const double i_sv = condition_.spool_stuck ? x_[kXsp] : std::clamp(i_sv_m, -coeff_.stroke, coeff_.stroke);
   const bool bypass_in_play = coeff_.bypass_gain > 0.0 && params_.actuator_active &&
                               (bypass_opening_ > 0.0 || bypass_cmd_ > 0.0);
   if (bypass_in_play) {

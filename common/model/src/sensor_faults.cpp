@@ -32,11 +32,13 @@ std::optional<SensorFaultKind> sensor_fault_kind(std::string_view name) noexcept
   return std::nullopt;
 }
 
-Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const std::string& prefix) {
+Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const std::vector<std::string>& keys,
+                                const std::string& prefix) {
   Problems p;
+  auto key_of = [&](std::size_t i) { return i < keys.size() ? keys[i] : prefix + "[" + std::to_string(i) + "]"; };
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const SensorFault& f = faults[i];
-    const std::string k = prefix + "[" + std::to_string(i) + "].";
+    const std::string k = key_of(i) + ".";
     require(p, std::isfinite(f.start_s) && f.start_s >= 0.0, k + "start_s", f.start_s, "must be finite and >= 0");
     require(p, !std::isnan(f.duration_s) && f.duration_s > 0.0, k + "duration_s", f.duration_s,
             "must be > 0 (absent: to the end of the run)");
@@ -63,7 +65,7 @@ Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const st
       const SensorFault& g = faults[j];
       if (g.channel != f.channel || !(exclusive(f.kind) || exclusive(g.kind)) || !overlap(f, g)) continue;
       p.push_back({k + "kind", std::string(to_string(f.kind)),
-                   "overlaps " + prefix + "[" + std::to_string(j) + "] (" + std::string(to_string(g.kind)) +
+                   "overlaps " + key_of(j) + " (" + std::string(to_string(g.kind)) +
                        ") on channel " + channel_name(f.channel) + ": a " +
                        std::string(to_string(exclusive(f.kind) ? f.kind : g.kind)) +
                        " fault takes the channel alone"});

@@ -17,6 +17,9 @@ PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
       bypass_physical_(sc.plant.bypass.enabled && sc.plant.actuator_active),
       sensors_(sc.sensors),
       faults_(sc.sensor_faults, sc.sensors),
+      actuator_faults_(sc.actuator_faults, sc.plant.actuator),
+      nominal_(model::ActuatorCondition::nominal(sc.plant.actuator)),
+      condition_(nominal_),
       safe_(safe),
       dt_(sc.sim.period_s()),
       n_(sc.sim.step_count()) {
@@ -29,6 +32,9 @@ void PlantStep::reset() noexcept {
   passive_.reset(0.0);
   safe_.reset();
   faults_.reset();
+  condition_ = nominal_;
+  active_.set_actuator_condition(nominal_);
+  passive_.set_actuator_condition(nominal_);
   on_passive_ = false;
   k_ = 0;
 }
@@ -36,6 +42,9 @@ void PlantStep::reset() noexcept {
 void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth, SensorFrame& frame) noexcept {
   k_ = k;
   const FrameStamp stamp{k, stamp_ns};
+  // The actuator's condition at t_k before its truth: a supply fault from t_k
+  // already bounds f_a in frame k (as a sensor fault from t_k changes it).
+  if (!actuator_faults_.empty()) apply_actuator_faults(static_cast<double>(k) * dt_);
   truth = current().truth();
   truth.stamp = stamp;
   frame = sensors_.sample(truth, stamp);
@@ -54,13 +63,22 @@ void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth
   road.dz_r_mps = rp.dz_r_mps;
 }
 
+void PlantStep::apply_actuator_faults(double t_s) noexcept {
+  const model::ActuatorCondition c = actuator_faults_.at(t_s);
+  if (c == condition_) return;
+  condition_ = c;
+  active_.set_actuator_condition(c);
+  passive_.set_actuator_condition(c);  // its spool sticks too (it has no hydraulics)
+}
+
 double PlantStep::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept {
   const double t = static_cast<double>(k_) * dt_;
   const SafeDecision d = safe_.step(fresh, i_sv_m, t);
   if (bypass_physical_) {
     // The safe state's "actuator disabled" is the bypass opened (and the spool
     // at safe_i_sv_m); in hold the bypass is closed, in normal mode it is the
-    // command's (held with it on a miss).
+    // command's (held with it on a miss). A stuck bypass ignores them all
+    // (QuarterCarPlant::set_actuator_condition).
     const double o = d.passive ? 1.0 : (safe_.mode() == SafeMode::hold ? 0.0 : bypass_cmd);
     active_.set_bypass_command(o);
     active_.advance_to(d.i_sv_m, static_cast<double>(k_ + 1) * dt_);

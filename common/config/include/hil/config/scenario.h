@@ -16,6 +16,7 @@
 #include "hil/core/problems.h"
 #include "hil/ingest/ingest.h"
 #include "hil/model/plant_params.h"
+#include "hil/model/actuator_faults.h"
 #include "hil/model/sensor_faults.h"
 #include "hil/model/sensor_model.h"
 #include "hil/road/road.h"
@@ -46,6 +47,12 @@ struct Scenario {
   /// `faults:` (issue 17), the sensor kinds: applied by the plant side of
   /// every step (hil::sim::PlantStep), in hil sim and in the rig alike.
   std::vector<model::SensorFault> sensor_faults;
+  /// `faults:` of the actuator kinds (valve, hydraulics, bypass), applied likewise.
+  std::vector<model::ActuatorFault> actuator_faults;
+  /// Where each fault came from ("faults[3]"), for messages: sensor_fault_keys[i]
+  /// names sensor_faults[i] (empty for a scenario built in code: by position).
+  std::vector<std::string> sensor_fault_keys;
+  std::vector<std::string> actuator_fault_keys;
   ingest::IngestParams ingest;
   road::RoadParams road;
   ControllerConfig controller;

@@ -41,6 +41,7 @@
 #include <type_traits>
 
 #include "hil/core/signals.h"
+#include "hil/model/actuator_faults.h"
 #include "hil/model/plant_params.h"
 #include "hil/model/play_operator.h"
 #include "hil/road/road.h"
@@ -463,13 +464,26 @@ class QuarterCarPlant {
   void advance(double i_sv_m, double dt_s);
 
   /// The bypass opening the next advances command, o_cmd ∈ [0, 1] (held, like
-  /// i_sv). Out-of-range values are clipped, values below bypass.seat_opening
+  /// i_sv; a stuck bypass keeps its own: set_actuator_condition). Out-of-range values are clipped, values below bypass.seat_opening
   /// close it; NaN opens it (the safe side: an open bypass is the passive
   /// suspension). No effect with bypass.enabled false or the actuator off.
   void set_bypass_command(double opening) noexcept;
   double bypass_command() const noexcept { return bypass_cmd_; }
   /// The bypass's opening now, o ∈ [0, 1].
   double bypass_opening() const noexcept { return bypass_opening_; }
+
+  /// The actuator as its faults leave it (ActuatorFaults, issue 17): γ ×
+  /// flow_gain, the supply pressure and β in eq. (4); a stuck spool (eq. 3's
+  /// command becomes x_sp itself, so ẋ_sp = 0 exactly, while truth() still
+  /// reports the command the valve was given); a stuck bypass (its command is
+  /// `bypass_command` whatever set_bypass_command() asks).
+  /// ActuatorCondition::nominal(params().actuator) is the plant as built, bit
+  /// for bit. f_a goes onto the new ±P_s A_p at once. reset() keeps the
+  /// condition. Real-time safe.
+  void set_actuator_condition(const ActuatorCondition& c) noexcept;
+  const ActuatorCondition& actuator_condition() const noexcept { return condition_; }
+  /// The largest force the supply holds now, P_s A_p [N] (lower under a supply-pressure fault).
+  double force_limit_n() const noexcept { return coeff_.force_limit; }
 
   /// Integrates up to the absolute time t_end_s with i_sv held. Callers that
   /// step on a fixed grid pass t_end = (k+1)·dt computed from the step index,
@@ -515,7 +529,9 @@ class QuarterCarPlant {
   std::array<road::RoadPoint, kRoadChunk> road_mid_{};
   std::array<road::RoadPoint, kRoadChunk> road_end_{};
   double i_sv_applied_m_ = 0.0;
-  double bypass_cmd_ = 0.0;      ///< held bypass command o_cmd
+  double bypass_cmd_ = 0.0;      ///< held bypass command o_cmd (a stuck bypass's value)
+  double bypass_request_ = 0.0;  ///< the last set_bypass_command(), before a stuck bypass overrides it
+  ActuatorCondition condition_;  ///< set_actuator_condition()
   double bypass_opening_ = 0.0;  ///< bypass opening o
   /// substeps_for's last count and the band of intervals that give it (empty at first).
   struct SubstepBand {

@@ -62,10 +62,12 @@ struct SensorFault {
   static constexpr double kTimeTolerance_s = 1e-9;
 };
 
-/// Problems of a list of faults, keyed `prefix[i].key`: ranges per kind, and
+/// Problems of a list of faults, keyed `keys[i].key` (keys[i]: the item's
+/// place in its file, "faults[3]"; missing: prefix[i]): ranges per kind, and
 /// a stuck or non_finite fault overlapping in time any other fault of its
 /// channel (which of them the sensor shows would depend on list order).
-Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const std::string& prefix = "faults");
+Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const std::vector<std::string>& keys = {},
+                                const std::string& prefix = "faults");
 
 class SensorFaults {
  public:

@@ -7,7 +7,8 @@
 /// included; the services only map topics to these calls.
 ///
 /// Step k (t_k = k / rate, from the index, never accumulated):
-///   sample(k, stamp_ns)            truth_k = plant.truth(), road_k,
+///   sample(k, stamp_ns)            the actuator's condition at t_k (model::ActuatorFaults),
+///                                  truth_k = plant.truth(), road_k,
 ///                                  frame_k = faults(sensors(truth_k), t_k)  (the scenario's faults:)
 ///   advance(fresh, i_sv, bypass)   the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
 ///
@@ -26,6 +27,7 @@
 
 #include "hil/config/scenario.h"
 #include "hil/core/signals.h"
+#include "hil/model/actuator_faults.h"
 #include "hil/model/quarter_car_plant.h"
 #include "hil/model/sensor_faults.h"
 #include "hil/model/sensor_model.h"
@@ -61,6 +63,9 @@ class PlantStep {
   std::size_t step_count() const noexcept { return n_; }
   const SafeStateMachine& safe() const noexcept { return safe_; }
   const model::SensorFaults& sensor_faults() const noexcept { return faults_; }
+  const model::ActuatorFaults& actuator_faults() const noexcept { return actuator_faults_; }
+  /// The actuator's condition at the last sample() (nominal without faults).
+  const model::ActuatorCondition& actuator_condition() const noexcept { return condition_; }
   SafeMode mode() const noexcept { return safe_.mode(); }
   const model::QuarterCarPlant& active_plant() const noexcept { return active_; }
   /// The plant that integrates now (active, or its passive twin in the safe state).
@@ -72,6 +77,8 @@ class PlantStep {
  private:
   model::QuarterCarPlant& current() noexcept { return on_passive_ ? passive_ : active_; }
   static model::PlantParams passive_params(const model::PlantParams& p);
+  /// condition_ for t_s, handed to both plants when it changes.
+  void apply_actuator_faults(double t_s) noexcept;
 
   std::unique_ptr<road::Road> road_;
   model::QuarterCarPlant active_;
@@ -79,6 +86,9 @@ class PlantStep {
   bool bypass_physical_;  ///< the safe state opens the bypass instead of switching to the twin
   model::SensorModel sensors_;
   model::SensorFaults faults_;
+  model::ActuatorFaults actuator_faults_;
+  model::ActuatorCondition nominal_;    ///< the actuator as built
+  model::ActuatorCondition condition_;  ///< as the last sample() applied it
   SafeStateMachine safe_;
   double dt_;
   std::size_t n_;

@@ -1,0 +1,97 @@
+#include "hil/model/actuator_faults.h"
+
+#include <cmath>
+
+namespace hil::model {
+
+namespace {
+
+constexpr std::string_view kNames[kActuatorFaultKindCount] = {"spool_stuck", "valve_gain", "supply_pressure",
+                                                              "leakage", "bypass_stuck"};
+
+bool overlap(const ActuatorFault& a, const ActuatorFault& b) {
+  return a.start_s < b.start_s + b.duration_s && b.start_s < a.start_s + a.duration_s;
+}
+
+}  // namespace
+
+std::string_view to_string(ActuatorFaultKind kind) noexcept { return kNames[static_cast<std::size_t>(kind)]; }
+
+std::optional<ActuatorFaultKind> actuator_fault_kind(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < kActuatorFaultKindCount; ++i) {
+    if (kNames[i] == name) return static_cast<ActuatorFaultKind>(i);
+  }
+  return std::nullopt;
+}
+
+Problems validate_actuator_faults(const std::vector<ActuatorFault>& faults, const PlantParams& plant,
+                                  const std::vector<std::string>& keys, const std::string& prefix) {
+  Problems p;
+  auto key_of = [&](std::size_t i) { return i < keys.size() ? keys[i] : prefix + "[" + std::to_string(i) + "]"; };
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const ActuatorFault& f = faults[i];
+    const std::string k = key_of(i) + ".";
+    require(p, std::isfinite(f.start_s) && f.start_s >= 0.0, k + "start_s", f.start_s, "must be finite and >= 0");
+    require(p, !std::isnan(f.duration_s) && f.duration_s > 0.0, k + "duration_s", f.duration_s,
+            "must be > 0 (absent: to the end of the run)");
+    switch (f.kind) {
+      case ActuatorFaultKind::spool_stuck:
+        break;
+      case ActuatorFaultKind::valve_gain:
+        require(p, std::isfinite(f.value) && f.value >= 0.0 && f.value <= 1.0, k + "value", f.value,
+                "must be in [0, 1] (the share of the valve's flow left)");
+        break;
+      case ActuatorFaultKind::supply_pressure:
+        require(p, std::isfinite(f.value) && f.value > 0.0 && f.value <= plant.actuator.P_s_pa, k + "value", f.value,
+                "must be in (0, actuator.P_s_pa = " + std::to_string(plant.actuator.P_s_pa) +
+                    "] Pa (the supply pressure during the fault)");
+        break;
+      case ActuatorFaultKind::leakage:
+        require(p, std::isfinite(f.value) && f.value >= 0.0 && f.value <= 1e4, k + "value", f.value,
+                "must be in [0, 1e4] 1/s (the leakage beta during the fault)");
+        break;
+      case ActuatorFaultKind::bypass_stuck:
+        require(p, std::isfinite(f.value) && f.value >= 0.0 && f.value <= 1.0, k + "value", f.value,
+                "must be in [0, 1] (the opening it is stuck at: 0 closed, 1 open)");
+        if (!plant.bypass.enabled) {
+          p.push_back({k + "kind", "bypass_stuck", "needs a bypass (actuator.bypass.enabled: true)"});
+        }
+        break;
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (faults[j].kind != f.kind || !overlap(f, faults[j])) continue;
+      p.push_back({k + "kind", std::string(to_string(f.kind)),
+                   "overlaps " + key_of(j) + ", a " + std::string(to_string(f.kind)) +
+                       " fault too: one of a kind at a time"});
+    }
+  }
+  return p;
+}
+
+ActuatorFaults::ActuatorFaults(std::vector<ActuatorFault> faults, const ActuatorParams& nominal)
+    : faults_(std::move(faults)), nominal_(ActuatorCondition::nominal(nominal)) {}
+
+ActuatorCondition ActuatorFaults::at(double t_s) const noexcept {
+  ActuatorCondition c = nominal_;
+  for (const ActuatorFault& f : faults_) {
+    if (!f.active(t_s)) continue;
+    switch (f.kind) {
+      case ActuatorFaultKind::spool_stuck: c.spool_stuck = true; break;
+      case ActuatorFaultKind::valve_gain: c.flow_gain = f.value; break;
+      case ActuatorFaultKind::supply_pressure: c.supply_pressure_pa = f.value; break;
+      case ActuatorFaultKind::leakage: c.beta_per_s = f.value; break;
+      case ActuatorFaultKind::bypass_stuck: c.bypass_command = f.value; break;
+    }
+  }
+  return c;
+}
+
+std::uint32_t ActuatorFaults::active_mask(double t_s) const noexcept {
+  std::uint32_t m = 0;
+  for (std::size_t i = 0; i < faults_.size() && i < 32; ++i) {
+    if (faults_[i].active(t_s)) m |= 1U << i;
+  }
+  return m;
+}
+
+}  // namespace hil::model
