@@ -222,8 +222,8 @@ TEST_F(FaultsFile, SensorAndActuatorFaultsMixInOneListAndKeepTheirItemKeys) {
   EXPECT_EQ(scenario_.actuator_faults[1].kind, model::ActuatorFaultKind::spool_stuck);
   EXPECT_TRUE(std::isinf(scenario_.actuator_faults[1].duration_s));
   EXPECT_EQ(scenario_.actuator_faults[2].value, 5e6);
-  EXPECT_EQ(scenario_.actuator_fault_keys, (std::vector<std::string>{"faults[0]", "faults[2]", "faults[3]"}));
-  EXPECT_EQ(scenario_.sensor_fault_keys, (std::vector<std::string>{"faults[1]"}));
+  EXPECT_EQ(scenario_.actuator_fault_items, (std::vector<std::uint32_t>{0, 2, 3}));
+  EXPECT_EQ(scenario_.sensor_fault_items, (std::vector<std::uint32_t>{1}));
   // Errors name the item's place in the file, not its place among its kind.
   const std::string overlap = error_of("  - {kind: offset, channel: body_accel, value: 0.2}\n"
                                        "  - {kind: leakage, value: 5}\n"

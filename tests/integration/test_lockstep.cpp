@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <utility>
+#include <vector>
 
 #include "hil/control/gains.h"
 #include "hil/fuzzy/tuner.h"
@@ -88,6 +90,29 @@ class Lockstep : public RigProcessTest {
       std::size_t differ = 0;
       for (std::size_t k = 0; k < ref.size(); ++k) differ += ref[k].z_s_m != unfaulted[k].z_s_m ? 1 : 0;
       EXPECT_GT(differ, 100U) << "the faults changed nothing";
+    }
+    if (faults > 0) {
+      // The faults column: bit i while item i's window [start, start + duration)
+      // holds (the windows as the test wrote them, each item's bit from its place).
+      std::vector<std::pair<double, double>> windows(faults);
+      for (std::size_t i = 0; i < rig.scenario.sensor_faults.size(); ++i) {
+        const auto& f = rig.scenario.sensor_faults[i];
+        windows[rig.scenario.sensor_fault_item(i)] = {f.start_s, f.start_s + f.duration_s};
+      }
+      for (std::size_t i = 0; i < rig.scenario.actuator_faults.size(); ++i) {
+        const auto& f = rig.scenario.actuator_faults[i];
+        windows[rig.scenario.actuator_fault_item(i)] = {f.start_s, f.start_s + f.duration_s};
+      }
+      std::size_t with_faults = 0;
+      for (const auto& r : rows) {
+        std::uint64_t want = 0;
+        for (std::size_t i = 0; i < faults; ++i) {
+          if (r.t_s >= windows[i].first - 1e-9 && r.t_s < windows[i].second - 1e-9) want |= 1ULL << i;
+        }
+        ASSERT_EQ(r.faults, static_cast<double>(want)) << "t = " << r.t_s;
+        with_faults += want != 0 ? 1 : 0;
+      }
+      EXPECT_GT(with_faults, 1000U);
     }
     ASSERT_EQ(rows.size(), ref.size());
     std::size_t first_bad = rows.size();

@@ -18,7 +18,7 @@ std::span<const std::uint8_t> view(const Datagram& d, std::size_t n) { return {d
 TEST(DaqProtocol, SizesAndCrcCheckValue) {
   EXPECT_EQ(kSensorFrameSize, 100U);
   EXPECT_EQ(kValveCommandSize, 52U);
-  EXPECT_EQ(kPlantTruthSize, 172U);
+  EXPECT_EQ(kPlantTruthSize, 180U);
   EXPECT_EQ(kControlSize, 44U);
   EXPECT_EQ(kStatusSize, 76U);
   const char* text = "123456789";
@@ -34,9 +34,9 @@ TEST(DaqProtocol, SensorFrameRoundTripsBitForBitLittleEndian) {
   Datagram d{};
   const std::size_t n = encode_sensor_frame(f, d);
   ASSERT_EQ(n, kSensorFrameSize);
-  // Little-endian on the wire: magic bytes "HDAQ", version 2, type 1.
+  // Little-endian on the wire: magic bytes "HDAQ", version 3, type 1.
   EXPECT_EQ(std::memcmp(d.data(), "HDAQ", 4), 0);
-  EXPECT_EQ(d[4], 2);
+  EXPECT_EQ(d[4], 3);
   EXPECT_EQ(d[5], 0);
   EXPECT_EQ(d[6], 1);
   EXPECT_EQ(d[8], static_cast<std::uint8_t>(123456789012ULL & 0xFF));
@@ -61,6 +61,7 @@ TEST(DaqProtocol, TruthCommandControlStatusRoundTrip) {
   x.tyre_load_n = -123.5;
   x.i_sv_applied_m = 2e-4;
   x.bypass_opening = 0.375;
+  x.faults_active = 0x8000'0000'0000'0005ULL;  // items 0, 2 and 63
   RoadSample r;
   r.t_s = 0.007;
   r.z_r_m = 0.011;
@@ -77,6 +78,7 @@ TEST(DaqProtocol, TruthCommandControlStatusRoundTrip) {
   EXPECT_EQ(y.tyre_load_n, x.tyre_load_n);
   EXPECT_EQ(y.i_sv_applied_m, x.i_sv_applied_m);
   EXPECT_EQ(y.bypass_opening, 0.375);
+  EXPECT_EQ(y.faults_active, x.faults_active);
   EXPECT_EQ(s.t_s, r.t_s);
   EXPECT_EQ(s.stamp.frame_seq, 7U);
   EXPECT_EQ(s.z_r_m, r.z_r_m);
@@ -119,6 +121,8 @@ TEST(DaqProtocol, RejectsBadDatagrams) {
   EXPECT_EQ(decode_header(view(e, n), h), DecodeError::bad_magic);
   e = d;
   e[4] = 1;  // version 1 (no bypass field): rejected, never misread
+  EXPECT_EQ(decode_header(view(e, n), h), DecodeError::bad_version);
+  e[4] = 2;  // version 2 (no fault mask): likewise
   EXPECT_EQ(decode_header(view(e, n), h), DecodeError::bad_version);
   e = d;
   e[6] = 99;

@@ -78,6 +78,7 @@ inline hil_idl::PlantTruth plant_truth(std::uint64_t k) {
   s.i_sv_applied_m(tricky(k + 11));
   s.tyre_load_n(tricky(k + 12));
   s.bypass_opening(tricky(k + 21));
+  s.faults_active(k * 0x9E37'79B9'7F4A'7C15ULL);
   return s;
 }
 

@@ -171,8 +171,10 @@ TEST(PlantStep, SensorFaultsChangeTheFrameInTheirWindowOnly) {
     SensorFrame fa, fb;
     a.sample(k, static_cast<std::int64_t>(k) * 1'000'000, ta, fa);
     b.sample(k, static_cast<std::int64_t>(k) * 1'000'000, tb, fb);
-    ASSERT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0) << "truth at step " << k;
     const bool in_window = k >= 600 && k < 700;
+    ASSERT_EQ(tb.faults_active, in_window ? 1U : 0U) << "the truth tells the fault's window, step " << k;
+    tb.faults_active = ta.faults_active;
+    ASSERT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0) << "truth at step " << k;
     for (std::size_t c = 0; c < kSensorChannelCount; ++c) {
       if (c == ch && in_window) {
         if (k == 600) held = fa.raw[c];  // the value at the fault's first sample (identity calibration)
@@ -239,6 +241,9 @@ TEST(PlantStep, StuckSpoolAndStuckBypassIgnoreTheirCommands) {
     PlantTruth truth;
     SensorFrame frame;
     step.sample(k, static_cast<std::int64_t>(k) * 1'000'000, truth, frame);
+    // Bit i of the truth's faults_active: item i's window holds at frame k.
+    const std::uint64_t want = (k >= 200 && k < 300 ? 1U : 0U) | (k >= 500 && k < 700 ? 2U : 0U) | (k >= 800 ? 4U : 0U);
+    ASSERT_EQ(truth.faults_active, want) << "frame " << k;
     if (k == 200) x_sp_stuck = truth.x_sp_m;
     if (k > 200 && k <= 300) {
       ASSERT_EQ(truth.x_sp_m, x_sp_stuck) << "frame " << k;

@@ -84,6 +84,7 @@ class SampleMaker {
     s.t_s = d(); s.z_r_m = d(); s.dz_r_mps = d(); s.z_s_m = d(); s.dz_s_mps = d(); s.ddz_s_mps2 = d();
     s.z_u_m = d(); s.dz_u_mps = d(); s.ddz_u_mps2 = d(); s.f_a_n = d(); s.x_sp_m = d(); s.x_v_m = d();
     s.i_sv_applied_m = d(); s.tyre_load_n = d(); s.bypass_opening = d();
+    s.faults_active = 0xA5A5'0000'0000'5A5AULL;
     return s;
   }
   hil::RoadSample road_sample() {
@@ -203,6 +204,7 @@ inline void expect_identical(const hil::PlantTruth& a, const hil::PlantTruth& b)
   HIL_EXPECT_BITS(a, b, z_u_m); HIL_EXPECT_BITS(a, b, dz_u_mps); HIL_EXPECT_BITS(a, b, ddz_u_mps2);
   HIL_EXPECT_BITS(a, b, f_a_n); HIL_EXPECT_BITS(a, b, x_sp_m); HIL_EXPECT_BITS(a, b, x_v_m);
   HIL_EXPECT_BITS(a, b, i_sv_applied_m); HIL_EXPECT_BITS(a, b, tyre_load_n); HIL_EXPECT_BITS(a, b, bypass_opening);
+  EXPECT_EQ(a.faults_active, b.faults_active);
 }
 inline void expect_identical(const hil::RoadSample& a, const hil::RoadSample& b) {
   expect_identical(a.stamp, b.stamp);

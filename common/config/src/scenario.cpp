@@ -91,9 +91,9 @@ void read_faults(const Section& top, Scenario& sc) {
   }
   std::vector<std::string> channels;
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) channels.emplace_back(model::channel_name(static_cast<SensorChannel>(i)));
-  std::size_t item = 0;
+  std::uint32_t item = 0;
   for (const Section& f : top.items("faults")) {
-    const std::string key = "faults[" + std::to_string(item++) + "]";
+    ++item;
     if (!f.has("kind")) f.add_problem("kind", "(absent)", "is required: one of the fault kinds");
     const std::string kind = f.get_choice("kind", "offset", kinds);
     // A key a kind needs is required (a gain fault without its value would
@@ -112,7 +112,7 @@ void read_faults(const Section& top, Scenario& sc) {
       fault.value = f.get_double("value", fault.value);
       value_rule(fault.kind != model::ActuatorFaultKind::spool_stuck);
       sc.actuator_faults.push_back(fault);
-      sc.actuator_fault_keys.push_back(key);
+      sc.actuator_fault_items.push_back(item - 1);
       continue;
     }
     model::SensorFault fault;
@@ -132,7 +132,7 @@ void read_faults(const Section& top, Scenario& sc) {
     if (wants_period && !f.has("period_s")) f.add_problem("period_s", "(absent)", "is required by a spikes fault");
     if (!wants_period && f.has("period_s")) f.add_problem("period_s", "", "only a spikes fault has a period");
     sc.sensor_faults.push_back(fault);
-    sc.sensor_fault_keys.push_back(key);
+    sc.sensor_fault_items.push_back(item - 1);
   }
 }
 
@@ -375,22 +375,38 @@ Problems SimParams::validate(const std::string& prefix) const {
   return p;
 }
 
+std::uint32_t Scenario::sensor_fault_item(std::size_t i) const noexcept {
+  return i < sensor_fault_items.size() ? sensor_fault_items[i] : static_cast<std::uint32_t>(i);
+}
+
+std::uint32_t Scenario::actuator_fault_item(std::size_t i) const noexcept {
+  return i < actuator_fault_items.size() ? actuator_fault_items[i]
+                                         : static_cast<std::uint32_t>(sensor_faults.size() + i);
+}
+
 Problems Scenario::validate() const {
   Problems p = sim.validate();
   auto add = [&p](const Problems& more) { p.insert(p.end(), more.begin(), more.end()); };
   add(plant.validate());
   add(sensors.validate());
-  add(model::validate_sensor_faults(sensor_faults, sensor_fault_keys));
-  add(model::validate_actuator_faults(actuator_faults, plant, actuator_fault_keys));
-  const auto check_start = [&](double start_s, const std::vector<std::string>& keys, std::size_t i) {
-    const std::string key = (i < keys.size() ? keys[i] : "faults[" + std::to_string(i) + "]") + ".start_s";
-    require(p, !(start_s >= sim.duration_s), key, start_s,
+  std::vector<std::string> sensor_keys, actuator_keys;
+  for (std::size_t i = 0; i < sensor_faults.size(); ++i) {
+    sensor_keys.push_back("faults[" + std::to_string(sensor_fault_item(i)) + "]");
+  }
+  for (std::size_t i = 0; i < actuator_faults.size(); ++i) {
+    actuator_keys.push_back("faults[" + std::to_string(actuator_fault_item(i)) + "]");
+  }
+  add(model::validate_sensor_faults(sensor_faults, sensor_keys));
+  add(model::validate_actuator_faults(actuator_faults, plant, actuator_keys));
+  const std::size_t fault_count = sensor_faults.size() + actuator_faults.size();
+  require(p, fault_count <= kMaxFaults, "faults", static_cast<double>(fault_count),
+          "has more than " + std::to_string(kMaxFaults) + " items (split the campaign into scenarios)");
+  const auto check_start = [&](double start_s, const std::string& key) {
+    require(p, !(start_s >= sim.duration_s), key + ".start_s", start_s,
             "starts after the run ends (duration " + std::to_string(sim.duration_s) + " s)");
   };
-  for (std::size_t i = 0; i < sensor_faults.size(); ++i) check_start(sensor_faults[i].start_s, sensor_fault_keys, i);
-  for (std::size_t i = 0; i < actuator_faults.size(); ++i) {
-    check_start(actuator_faults[i].start_s, actuator_fault_keys, i);
-  }
+  for (std::size_t i = 0; i < sensor_faults.size(); ++i) check_start(sensor_faults[i].start_s, sensor_keys[i]);
+  for (std::size_t i = 0; i < actuator_faults.size(); ++i) check_start(actuator_faults[i].start_s, actuator_keys[i]);
   add(ingest.validate());
   add(road.validate());
   add(controller.model_error.validate("controller.model_error"));

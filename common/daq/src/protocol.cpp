@@ -135,6 +135,7 @@ std::size_t encode_plant_truth(const PlantTruth& x, const RoadSample& r, Datagra
                         x.dz_u_mps,    x.ddz_u_mps2,      x.f_a_n,  x.x_sp_m,   x.x_v_m,           x.i_sv_applied_m,
                         x.tyre_load_n, x.bypass_opening,  r.t_s,    r.z_r_m,    r.dz_r_mps};
   for (std::size_t i = 0; i < 17; ++i) put_f64(out.data() + kHeaderSize + 8 * i, v[i]);
+  put_u64(out.data() + kHeaderSize + 8 * 17, x.faults_active);
   return finish(out, kPlantTruthSize);
 }
 
@@ -192,6 +193,7 @@ void decode_plant_truth(std::span<const std::uint8_t> b, const Header& h, PlantT
                               &x.dz_u_mps,    &x.ddz_u_mps2,     &x.f_a_n, &x.x_sp_m,   &x.x_v_m,      &x.i_sv_applied_m,
                               &x.tyre_load_n, &x.bypass_opening, &r.t_s,   &r.z_r_m,    &r.dz_r_mps};
   for (std::size_t i = 0; i < 17; ++i) *fields[i] = get_f64(p + 8 * i);
+  x.faults_active = get_u64(p + 8 * 17);
 }
 
 ControlOp decode_control(std::span<const std::uint8_t> b) noexcept {

@@ -88,6 +88,7 @@ void walk_fields(const hil_idl::PlantTruth& s, FieldSink& f) {
   f.f64("i_sv_applied_m", s.i_sv_applied_m());
   f.f64("tyre_load_n", s.tyre_load_n());
   f.f64("bypass_opening", s.bypass_opening());
+  f.u64("faults_active", s.faults_active());
 }
 
 void walk_fields(const hil_idl::RoadSample& s, FieldSink& f) {

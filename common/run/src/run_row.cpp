@@ -6,7 +6,8 @@ std::array<double, kRunColumnCount> row_values(const RunRow& r) {
   return {r.t_s, r.z_r_m, r.z_s_m, r.dz_s_mps, r.ddz_s_mps2, r.z_u_m, r.dz_u_mps, r.ddz_u_mps2,
           r.f_a_n, r.f_d_n, r.x_sp_m, r.i_sv_m, r.s, r.s_f, r.lambda1, r.lambda2, r.lambda3,
           r.lambda4, r.lambda5, r.dz_r_mps, r.df_d_nps, r.ddf_d_nps2, r.x_v_m, r.tyre_load_n,
-          r.state_valid, r.f_d_saturated, r.i_sv_limited, r.safe_state, r.bypass_cmd, r.bypass};
+          r.state_valid, r.f_d_saturated, r.i_sv_limited, r.safe_state, r.bypass_cmd, r.bypass,
+          r.faults};
 }
 
 RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDemand& demand,
@@ -41,6 +42,7 @@ RunRow make_row(const PlantTruth& truth, const PlantState& state, const ForceDem
   r.i_sv_limited = command.limited ? 1.0 : 0.0;
   r.bypass_cmd = command.bypass_cmd;
   r.bypass = truth.bypass_opening;
+  r.faults = static_cast<double>(truth.faults_active);  // exact: at most 32 items (Scenario::kMaxFaults)
   return r;
 }
 

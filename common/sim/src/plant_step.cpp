@@ -4,6 +4,10 @@
 
 namespace hil::sim {
 
+namespace {
+std::uint64_t fault_bit(std::uint32_t item) { return item < 64 ? std::uint64_t{1} << item : 0; }
+}  // namespace
+
 model::PlantParams PlantStep::passive_params(const model::PlantParams& p) {
   model::PlantParams q = p;
   q.actuator_active = false;
@@ -25,6 +29,10 @@ PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
       n_(sc.sim.step_count()) {
   active_.reset(0.0);
   passive_.reset(0.0);
+  for (std::size_t i = 0; i < sc.sensor_faults.size(); ++i) sensor_fault_bits_.push_back(fault_bit(sc.sensor_fault_item(i)));
+  for (std::size_t i = 0; i < sc.actuator_faults.size(); ++i) {
+    actuator_fault_bits_.push_back(fault_bit(sc.actuator_fault_item(i)));
+  }
 }
 
 void PlantStep::reset() noexcept {
@@ -47,6 +55,7 @@ void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth
   if (!actuator_faults_.empty()) apply_actuator_faults(static_cast<double>(k) * dt_);
   truth = current().truth();
   truth.stamp = stamp;
+  truth.faults_active = faults_active(static_cast<double>(k) * dt_);
   frame = sensors_.sample(truth, stamp);
   if (!faults_.empty()) faults_.apply(static_cast<double>(k) * dt_, frame);
 }
@@ -69,6 +78,15 @@ void PlantStep::apply_actuator_faults(double t_s) noexcept {
   condition_ = c;
   active_.set_actuator_condition(c);
   passive_.set_actuator_condition(c);  // its spool sticks too (it has no hydraulics)
+}
+
+std::uint64_t PlantStep::faults_active(double t_s) const noexcept {
+  std::uint64_t mask = 0;
+  const std::uint32_t s = faults_.active_mask(t_s);
+  for (std::size_t i = 0; i < sensor_fault_bits_.size(); ++i) mask |= (s >> i & 1U) != 0 ? sensor_fault_bits_[i] : 0;
+  const std::uint32_t a = actuator_faults_.active_mask(t_s);
+  for (std::size_t i = 0; i < actuator_fault_bits_.size(); ++i) mask |= (a >> i & 1U) != 0 ? actuator_fault_bits_[i] : 0;
+  return mask;
 }
 
 double PlantStep::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept {

@@ -37,7 +37,7 @@ void from_idl(const hil_idl::SensorFrame& in, hil::SensorFrame& out) noexcept {
   F(t_s) F(z_s_m) F(dz_s_mps) F(ddz_s_mps2) F(z_u_m) F(dz_u_mps) F(ddz_u_mps2) F(f_a_n) F(x_sp_m) F(valid) F(reject_mask)
 #define HIL_PLANT_TRUTH_FIELDS(F)                                                                                   \
   F(t_s) F(z_r_m) F(dz_r_mps) F(z_s_m) F(dz_s_mps) F(ddz_s_mps2) F(z_u_m) F(dz_u_mps) F(ddz_u_mps2) F(f_a_n) \
-      F(x_sp_m) F(x_v_m) F(i_sv_applied_m) F(tyre_load_n) F(bypass_opening)
+      F(x_sp_m) F(x_v_m) F(i_sv_applied_m) F(tyre_load_n) F(bypass_opening) F(faults_active)
 #define HIL_ROAD_SAMPLE_FIELDS(F) F(t_s) F(z_r_m) F(dz_r_mps)
 #define HIL_FORCE_DEMAND_FIELDS(F) F(f_d_n) F(df_d_nps) F(ddf_d_nps2) F(s) F(saturated)
 #define HIL_VALVE_COMMAND_FIELDS(F) F(i_sv_m) F(s_f_nps) F(limited) F(bypass_cmd)

@@ -49,10 +49,18 @@ struct Scenario {
   std::vector<model::SensorFault> sensor_faults;
   /// `faults:` of the actuator kinds (valve, hydraulics, bypass), applied likewise.
   std::vector<model::ActuatorFault> actuator_faults;
-  /// Where each fault came from ("faults[3]"), for messages: sensor_fault_keys[i]
-  /// names sensor_faults[i] (empty for a scenario built in code: by position).
-  std::vector<std::string> sensor_fault_keys;
-  std::vector<std::string> actuator_fault_keys;
+  /// Each fault's place in the `faults:` list (sensor_fault_items[i] is
+  /// sensor_faults[i]'s): its key in messages ("faults[3]") and its bit in
+  /// PlantTruth::faults_active. Empty for a scenario built in code: the
+  /// sensor faults first, then the actuator faults, in order.
+  std::vector<std::uint32_t> sensor_fault_items;
+  std::vector<std::uint32_t> actuator_fault_items;
+  /// At most this many items (their bits fit a CSV column exactly).
+  static constexpr std::size_t kMaxFaults = 32;
+
+  /// The item of sensor_faults[i] / actuator_faults[i].
+  std::uint32_t sensor_fault_item(std::size_t i) const noexcept;
+  std::uint32_t actuator_fault_item(std::size_t i) const noexcept;
   ingest::IngestParams ingest;
   road::RoadParams road;
   ControllerConfig controller;

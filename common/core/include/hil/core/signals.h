@@ -80,6 +80,9 @@ struct PlantTruth {
   double i_sv_applied_m = 0.0; ///< valve command actually applied this step (after hold / safe state)
   double tyre_load_n = 0.0;    ///< dynamic tyre force k_t(z_r - z_u) + b_t(ż_r - ż_u), positive in compression
   double bypass_opening = 0.0; ///< the bypass valve's opening o ∈ [0, 1] (model/plant_params.h, BypassParams)
+  /// Bit i: item i of the scenario's `faults:` list (at most 32 items) is
+  /// active at t_s (model/sensor_faults.h, actuator_faults.h): the run's fault events.
+  std::uint64_t faults_active = 0;
 };
 
 /// Road profile under the wheel at one instant.

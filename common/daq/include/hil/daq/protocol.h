@@ -7,7 +7,7 @@
 ///
 ///     offset size  field
 ///          0    4  magic      0x51414448 ("HDAQ" on the wire)
-///          4    2  version    2 (1 had no bypass: its datagrams are rejected as bad_version)
+///          4    2  version    3 (2 had no fault mask in PLANT_TRUTH, 1 no bypass: rejected as bad_version)
 ///          6    2  type       MessageType
 ///          8    8  frame_seq  u64: the sensor frame the message belongs to / answers
 ///         16    8  stamp_ns   i64: that frame's stamp
@@ -29,7 +29,7 @@
 namespace hil::daq {
 
 inline constexpr std::uint32_t kMagic = 0x51414448U;  // bytes 48 44 41 51 = "HDAQ"
-inline constexpr std::uint16_t kVersion = 2;
+inline constexpr std::uint16_t kVersion = 3;
 inline constexpr std::size_t kHeaderSize = 32;
 inline constexpr std::size_t kCrcSize = 4;
 
@@ -45,7 +45,7 @@ const char* to_string(MessageType t) noexcept;
 /// Datagram size of each type (header + body + CRC).
 inline constexpr std::size_t kSensorFrameSize = kHeaderSize + 8 * 8 + kCrcSize;   // 100
 inline constexpr std::size_t kValveCommandSize = kHeaderSize + 2 * 8 + kCrcSize;  // 52
-inline constexpr std::size_t kPlantTruthSize = kHeaderSize + 17 * 8 + kCrcSize;   // 172
+inline constexpr std::size_t kPlantTruthSize = kHeaderSize + 18 * 8 + kCrcSize;   // 180
 inline constexpr std::size_t kControlSize = kHeaderSize + 8 + kCrcSize;           // 44
 inline constexpr std::size_t kStatusSize = kHeaderSize + 40 + kCrcSize;           // 76
 inline constexpr std::size_t kMaxDatagramSize = kPlantTruthSize;

@@ -43,16 +43,17 @@ struct RunRow {
   double safe_state = 0.0;    ///< plant in its safe state (rig only)
   double bypass_cmd = 0.0;    ///< bypass opening commanded (the blend)
   double bypass = 0.0;        ///< bypass opening in the plant
+  double faults = 0.0;        ///< PlantTruth::faults_active: bit i = item i of the scenario's faults: acts
 };
 
-inline constexpr std::size_t kRunColumnCount = 30;
+inline constexpr std::size_t kRunColumnCount = 31;
 
 /// Column names, in CSV order (the first 19 are the design's header).
 inline constexpr std::array<std::string_view, kRunColumnCount> kRunColumns = {
     "t", "z_r", "z_s", "dz_s", "ddz_s", "z_u", "dz_u", "ddz_u", "f_a", "f_d", "x_sp", "i_sv",
     "s", "s_f", "lambda1", "lambda2", "lambda3", "lambda4", "lambda5",
     "dz_r", "df_d", "ddf_d", "x_v", "tyre_load", "state_valid", "f_d_saturated", "i_sv_limited",
-    "safe_state", "bypass_cmd", "bypass"};
+    "safe_state", "bypass_cmd", "bypass", "faults"};
 
 /// Values in column order.
 std::array<double, kRunColumnCount> row_values(const RunRow& row);

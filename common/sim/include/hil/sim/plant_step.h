@@ -8,7 +8,8 @@
 ///
 /// Step k (t_k = k / rate, from the index, never accumulated):
 ///   sample(k, stamp_ns)            the actuator's condition at t_k (model::ActuatorFaults),
-///                                  truth_k = plant.truth(), road_k,
+///                                  truth_k = plant.truth() with the faults active at t_k
+///                                  (faults_active, bit i = item i of faults:), road_k,
 ///                                  frame_k = faults(sensors(truth_k), t_k)  (the scenario's faults:)
 ///   advance(fresh, i_sv, bypass)   the safe-state decision, then plant.advance_to(applied, (k+1) / rate)
 ///
@@ -24,6 +25,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "hil/config/scenario.h"
 #include "hil/core/signals.h"
@@ -64,6 +66,8 @@ class PlantStep {
   const SafeStateMachine& safe() const noexcept { return safe_; }
   const model::SensorFaults& sensor_faults() const noexcept { return faults_; }
   const model::ActuatorFaults& actuator_faults() const noexcept { return actuator_faults_; }
+  /// Bit i: item i of the scenario's faults: active at t_s (what sample() puts in the truth).
+  std::uint64_t faults_active(double t_s) const noexcept;
   /// The actuator's condition at the last sample() (nominal without faults).
   const model::ActuatorCondition& actuator_condition() const noexcept { return condition_; }
   SafeMode mode() const noexcept { return safe_.mode(); }
@@ -89,6 +93,8 @@ class PlantStep {
   model::ActuatorFaults actuator_faults_;
   model::ActuatorCondition nominal_;    ///< the actuator as built
   model::ActuatorCondition condition_;  ///< as the last sample() applied it
+  /// The bit in PlantTruth::faults_active of each sensor / actuator fault (Scenario::*_fault_item).
+  std::vector<std::uint64_t> sensor_fault_bits_, actuator_fault_bits_;
   SafeStateMachine safe_;
   double dt_;
   std::size_t n_;
