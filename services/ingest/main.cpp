@@ -78,6 +78,12 @@ class IngestService {
 
   void report() {
     hil::rig::warn_new_rejections(future_, "nothing published for it");
+    const auto& found = ingest_.plausibility_counters();
+    if (const std::string news = hil::ingest::describe_new_findings(found, reported_findings_); !news.empty()) {
+      spdlog::warn("plausibility checks (ingest.checks) since the last report: {}; last frame {}", news,
+                   state_idl_.stamp().frame_seq());
+    }
+    reported_findings_ = found;
     const std::uint64_t n = reject_.take_unreported();
     if (n == 0) return;
     const auto& c = ingest_.counters();
@@ -98,6 +104,7 @@ class IngestService {
   hil::rig::RejectLog reject_{"sensor_frame"};
   hil::rig::FrameWindow window_;
   hil::rig::RejectLog future_{"sensor_frame"};
+  hil::ingest::PlausibilityCounters reported_findings_{};
 };
 
 }  // namespace

@@ -144,6 +144,29 @@ namespace {
 
 // `faults:` (issue 17): each item read with its keys checked like any map;
 // a bad item is an error naming faults[i].<key> and the file; nothing loads.
+TEST(IngestChecks, ReadFromTheScenarioAndBadOnesNamed) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const Scenario sc = load_scenario(file, {"ingest.checks.body_accel.stuck_samples=25",
+                                           "ingest.checks.wheel_disp.max_rate=3", "ingest.checks.velocity_mismatch_mps=0.05",
+                                           "ingest.checks.mismatch_samples=4", "ingest.checks.detect_gaps=false"});
+  const auto& c = sc.ingest.checks;
+  EXPECT_EQ(c.channels[static_cast<std::size_t>(SensorChannel::body_accel)].stuck_samples, 25U);
+  EXPECT_EQ(c.channels[static_cast<std::size_t>(SensorChannel::wheel_disp)].max_rate, 3.0);
+  EXPECT_EQ(c.velocity_mismatch_mps, 0.05);
+  EXPECT_EQ(c.mismatch_samples, 4U);
+  EXPECT_FALSE(c.detect_gaps);
+  for (const std::string bad : {"ingest.checks.body_accel.stuck_samples=-3", "ingest.checks.body_accel.stuck_samples=1",
+                                "ingest.checks.body_vel.max_rate=-1", "ingest.checks.body_vel.colour=red"}) {
+    const std::string key = bad.substr(0, bad.find('='));
+    try {
+      (void)load_scenario(file, {bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 class FaultsFile : public ::testing::Test {
  protected:
   std::string error_of(const std::string& faults) {

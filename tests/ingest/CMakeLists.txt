@@ -1,1 +1,1 @@
-hil_add_gtest(NAME test_ingest SOURCES test_ingest.cpp LIBS hil_ingest)
+hil_add_gtest(NAME test_ingest SOURCES test_ingest.cpp test_plausibility.cpp LIBS hil_ingest)

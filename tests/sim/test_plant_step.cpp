@@ -269,5 +269,35 @@ TEST(PlantStep, StuckSpoolAndStuckBypassIgnoreTheirCommands) {
 }
 
 
+
+// The detection case end to end: the scenario's stuck body
+// accelerometer (a sensor fault in the plant's step) reaches ingest, whose
+// stuck check (20 samples, band 0, the channel noisy) flags it 19 frames
+// after the fault began, and not before.
+TEST(PlantStep, StuckSensorIsDetectedByIngestWithinItsSamples) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const config::Scenario sc = config::load_scenario(
+      file, {"duration=1.0", "sensors.body_accel.noise_std=0.02", "ingest.checks.body_accel.stuck_samples=20",
+             "faults=[{kind: stuck, channel: body_accel, start_s: 0.5, duration_s: 0.2}]"});
+  PlantStep step(sc, SafeStateConfig{});
+  ingest::Ingest ingest(sc.ingest);
+  std::int64_t first = -1;
+  std::uint64_t flagged = 0;
+  for (std::uint64_t k = 0; k < step.step_count(); ++k) {
+    PlantTruth truth;
+    SensorFrame frame;
+    step.sample(k, static_cast<std::int64_t>(k) * 1'000'000, truth, frame);
+    (void)ingest.process(frame);
+    if (ingest.last_flags().stuck != 0) {
+      if (first < 0) first = static_cast<std::int64_t>(k);
+      ++flagged;
+    }
+    (void)step.advance(true, 0.0);
+  }
+  EXPECT_EQ(first, 519);
+  EXPECT_EQ(flagged, 200U - 19U) << "flagged to the fault's last frame (699), then the noise is back";
+  EXPECT_EQ(ingest.plausibility_counters().stuck_onsets[static_cast<std::size_t>(SensorChannel::body_accel)], 1U);
+}
+
 }  // namespace
 }  // namespace hil::sim

@@ -147,6 +147,23 @@ void read_ingest(const Section& s, ingest::IngestParams& p) {
     p.ranges[i].min = c.get_double("min", p.ranges[i].min);
     p.ranges[i].max = c.get_double("max", p.ranges[i].max);
   }
+  const Section k = s.child("checks");
+  // A count read as an int: a negative one is named, not wrapped round.
+  const auto get_count = [](const Section& sec, const std::string& key, std::uint32_t fallback) {
+    const int n = sec.get_int(key, static_cast<int>(fallback));
+    if (n < 0) sec.add_problem(key, std::to_string(n), "must be >= 0");
+    return static_cast<std::uint32_t>(std::max(n, 0));
+  };
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const Section c = k.child(model::channel_name(static_cast<SensorChannel>(i)));
+    ingest::ChannelChecks& cc = p.checks.channels[i];
+    cc.max_rate = c.get_double("max_rate", cc.max_rate);
+    cc.stuck_band = c.get_double("stuck_band", cc.stuck_band);
+    cc.stuck_samples = get_count(c, "stuck_samples", cc.stuck_samples);
+  }
+  p.checks.velocity_mismatch_mps = k.get_double("velocity_mismatch_mps", p.checks.velocity_mismatch_mps);
+  p.checks.mismatch_samples = get_count(k, "mismatch_samples", p.checks.mismatch_samples);
+  p.checks.detect_gaps = k.get_bool("detect_gaps", p.checks.detect_gaps);
 }
 
 void read_road(const Section& s, const std::string& base_dir, road::RoadParams& p, YamlReader& reader) {

@@ -33,12 +33,17 @@ Problems IngestParams::validate(const std::string& prefix) const {
           "must be in (0, 2]");
   require(p, std::isfinite(sample_period_s) && sample_period_s > 0.0, prefix + ".sample_period",
           sample_period_s, "must be finite and > 0 s");
+  const Problems c = checks.validate(prefix + ".checks");
+  p.insert(p.end(), c.begin(), c.end());
+  require(p, checks.velocity_mismatch_mps == 0.0 || velocity_source == VelocitySource::measured,
+          prefix + ".checks.velocity_mismatch_mps", checks.velocity_mismatch_mps,
+          "needs measured velocities (ingest.velocity_source: measured): estimated ones follow the positions");
   return p;
 }
 
-Ingest::Ingest(const IngestParams& params) : params_(params) {
-  throw_if_any(params_.validate(), "ingest parameters");
-}
+Ingest::Ingest(const IngestParams& params)
+    : params_((throw_if_any(params.validate(), "ingest parameters"), params)),
+      plausibility_(params_.checks, params_.sample_period_s) {}
 
 void Ingest::reset() {
   counters_ = {};
@@ -47,6 +52,8 @@ void Ingest::reset() {
   last_seq_ = 0;
   body_ = {};
   wheel_ = {};
+  plausibility_.reset();
+  last_flags_ = {};
 }
 
 double Ingest::track(Tracker& tr, double pos, double accel) const {
@@ -110,6 +117,7 @@ PlantState Ingest::process(const SensorFrame& frame) {
 
   have_frame_ = true;
   last_seq_ = frame.stamp.frame_seq;
+  if (plausibility_.enabled() || params_.checks.detect_gaps) last_flags_ = plausibility_.check(last_seq_, v);
   PlantState s;
   s.stamp = frame.stamp;
   s.t_s = frame.t_s;

@@ -12,6 +12,10 @@
 /// Velocities are either the measured channels or estimated from position and
 /// acceleration by a kinematic α–β tracker (ż from z and z̈), for rigs
 /// without velocity sensors.
+///
+/// Accepted frames then pass the configured plausibility checks (rate,
+/// stuck, position/velocity mismatch, gaps: plausibility.h): findings are
+/// reported (last_flags, counters), the frame is still used.
 
 #include <array>
 #include <cstdint>
@@ -19,6 +23,7 @@
 
 #include "hil/core/problems.h"
 #include "hil/core/signals.h"
+#include "hil/ingest/plausibility.h"
 #include "hil/model/sensor_model.h"
 
 namespace hil::ingest {
@@ -39,6 +44,8 @@ struct IngestParams {
   double tracker_alpha = 0.5;
   double tracker_beta = 0.2;
   double sample_period_s = 1e-3;
+  /// Plausibility checks on the accepted frames (plausibility.h; off by default).
+  PlausibilityParams checks;
 
   static std::array<ChannelRange, kSensorChannelCount> default_ranges();
   Problems validate(const std::string& prefix = "ingest") const;
@@ -67,6 +74,9 @@ class Ingest {
   void reset();
   const IngestCounters& counters() const { return counters_; }
   const IngestParams& params() const { return params_; }
+  /// The plausibility checks' findings on the last accepted frame, and their counts.
+  const PlausibilityFlags& last_flags() const { return last_flags_; }
+  const PlausibilityCounters& plausibility_counters() const { return plausibility_.counters(); }
 
   /// Human-readable reason for a reject mask (off the cyclic path).
   static std::string describe_rejection(std::uint32_t reject_mask);
@@ -81,6 +91,8 @@ class Ingest {
 
   IngestParams params_;
   IngestCounters counters_;
+  Plausibility plausibility_;
+  PlausibilityFlags last_flags_{};
   PlantState last_good_;
   bool have_frame_ = false;
   std::uint64_t last_seq_ = 0;

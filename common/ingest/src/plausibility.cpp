@@ -1,0 +1,130 @@
+#include "hil/ingest/plausibility.h"
+
+#include <cmath>
+
+#include "hil/model/sensor_model.h"
+
+namespace hil::ingest {
+
+namespace {
+
+constexpr std::size_t ch(SensorChannel c) { return static_cast<std::size_t>(c); }
+
+/// The channels of a position/velocity pair (body: 0, wheel: 1).
+constexpr SensorChannel kPos[2] = {SensorChannel::body_disp, SensorChannel::wheel_disp};
+constexpr SensorChannel kVel[2] = {SensorChannel::body_vel, SensorChannel::wheel_vel};
+
+}  // namespace
+
+Problems PlausibilityParams::validate(const std::string& prefix) const {
+  Problems p;
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const std::string k = prefix + "." + model::channel_name(static_cast<SensorChannel>(i)) + ".";
+    const ChannelChecks& c = channels[i];
+    require(p, std::isfinite(c.max_rate) && c.max_rate >= 0.0, k + "max_rate", c.max_rate,
+            "must be finite and >= 0 (its unit per second; 0: off)");
+    require(p, std::isfinite(c.stuck_band) && c.stuck_band >= 0.0, k + "stuck_band", c.stuck_band,
+            "must be finite and >= 0 (its unit)");
+    require(p, c.stuck_samples == 0 || c.stuck_samples >= 2, k + "stuck_samples", c.stuck_samples,
+            "must be 0 (off) or >= 2 (one sample cannot be stuck)");
+  }
+  require(p, std::isfinite(velocity_mismatch_mps) && velocity_mismatch_mps >= 0.0, prefix + ".velocity_mismatch_mps",
+          velocity_mismatch_mps, "must be finite and >= 0 m/s (0: off)");
+  require(p, mismatch_samples >= 1, prefix + ".mismatch_samples", mismatch_samples, "must be >= 1");
+  return p;
+}
+
+std::string describe_new_findings(const PlausibilityCounters& now, const PlausibilityCounters& before) {
+  std::string out;
+  auto add = [&out](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const std::string name = model::channel_name(static_cast<SensorChannel>(i));
+    if (const auto n = now.stuck_onsets[i] - before.stuck_onsets[i]; n > 0) {
+      add(name + " stuck (" + std::to_string(n) + " onset(s))");
+    }
+    if (const auto n = now.rate_onsets[i] - before.rate_onsets[i]; n > 0) {
+      add(name + " changing faster than its max_rate (" + std::to_string(n) + " onset(s))");
+    }
+  }
+  if (const auto n = now.mismatch_onsets - before.mismatch_onsets; n > 0) {
+    add("position and velocity disagree (" + std::to_string(n) + " onset(s))");
+  }
+  if (const auto n = now.gaps - before.gaps; n > 0) {
+    add(std::to_string(n) + " frame gap(s) (" + std::to_string(now.frames_missing - before.frames_missing) +
+        " frame(s) missing)");
+  }
+  return out;
+}
+
+Plausibility::Plausibility(const PlausibilityParams& params, double sample_period_s)
+    : params_(params), dt_(sample_period_s) {
+  Problems p = params_.validate();
+  require(p, std::isfinite(sample_period_s) && sample_period_s > 0.0, "sim.rate_hz", 1.0 / sample_period_s,
+          "gives no positive sample period");
+  throw_if_any(p, "plausibility checks");
+  enabled_ = params_.velocity_mismatch_mps > 0.0;
+  for (const ChannelChecks& c : params_.channels) enabled_ = enabled_ || c.max_rate > 0.0 || c.stuck_samples > 0;
+}
+
+void Plausibility::reset() noexcept {
+  have_prev_ = false;
+  prev_seq_ = 0;
+  stuck_run_ = {};
+  mismatch_run_[0] = mismatch_run_[1] = 0;
+  last_ = {};
+  counters_ = {};
+}
+
+PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double, kSensorChannelCount>& v) noexcept {
+  PlausibilityFlags f;
+  const std::uint64_t step = have_prev_ && seq > prev_seq_ ? seq - prev_seq_ : 0;
+  if (params_.detect_gaps && step > 1) f.frames_missing = step - 1;
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const ChannelChecks& c = params_.channels[i];
+    if (c.max_rate > 0.0 && step > 0 &&
+        std::abs(v[i] - prev_[i]) > c.max_rate * dt_ * static_cast<double>(step)) {
+      f.rate |= 1U << i;
+    }
+    if (c.stuck_samples > 0) {
+      // N consecutive frames: a gap (frames not seen) starts a new run.
+      if (stuck_run_[i] > 0 && step == 1 && std::abs(v[i] - stuck_ref_[i]) <= c.stuck_band) {
+        ++stuck_run_[i];
+      } else {
+        stuck_ref_[i] = v[i];
+        stuck_run_[i] = 1;
+      }
+      if (stuck_run_[i] >= c.stuck_samples) f.stuck |= 1U << i;
+    }
+  }
+  if (params_.velocity_mismatch_mps > 0.0) {
+    for (int pair = 0; pair < 2; ++pair) {
+      const std::size_t z = ch(kPos[pair]), dz = ch(kVel[pair]);
+      if (step != 1) {
+        mismatch_run_[pair] = 0;  // no derivative across a gap (or at the first frame)
+        continue;
+      }
+      const double from_position = (v[z] - prev_[z]) / dt_;
+      const double measured = 0.5 * (v[dz] + prev_[dz]);
+      mismatch_run_[pair] = std::abs(from_position - measured) > params_.velocity_mismatch_mps ? mismatch_run_[pair] + 1 : 0;
+      if (mismatch_run_[pair] >= params_.mismatch_samples) f.mismatch |= (1U << z) | (1U << dz);
+    }
+  }
+  counters_.rate_frames += f.rate != 0 ? 1 : 0;
+  counters_.stuck_frames += f.stuck != 0 ? 1 : 0;
+  counters_.mismatch_frames += f.mismatch != 0 ? 1 : 0;
+  counters_.gaps += f.frames_missing > 0 ? 1 : 0;
+  counters_.frames_missing += f.frames_missing;
+  for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
+    const std::uint32_t bit = 1U << i;
+    counters_.stuck_onsets[i] += (f.stuck & bit) != 0 && (last_.stuck & bit) == 0 ? 1 : 0;
+    counters_.rate_onsets[i] += (f.rate & bit) != 0 && (last_.rate & bit) == 0 ? 1 : 0;
+  }
+  counters_.mismatch_onsets += f.mismatch != 0 && last_.mismatch == 0 ? 1 : 0;
+  last_ = f;
+  prev_ = v;
+  prev_seq_ = seq;
+  have_prev_ = true;
+  return f;
+}
+
+}  // namespace hil::ingest
