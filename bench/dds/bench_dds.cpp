@@ -327,10 +327,12 @@ void BM_RawDdsRing(benchmark::State& state, int hops, bool listener_mode) {
   std::vector<std::int64_t> rtt;
   std::uint64_t timeouts = 0;
   {
-    RingNode origin(hops - 1, 0, listener_mode);
+    auto node = std::make_unique<RingNode>(hops - 1, 0, listener_mode);
+    RingNode& origin = *node;
     if (listener_mode) origin.set_origin();
     if (!origin.matched(1, 1, std::chrono::seconds(20))) {
       state.SkipWithError("the ring did not match within 20 s");
+      node.reset();  // its participant gone before stop_children's sweep
       stop_children(children);
       return;
     }

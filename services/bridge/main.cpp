@@ -282,11 +282,11 @@ int main(int argc, char** argv) {
     hil::daq::UdpSocket sock(hil::daq::UdpAddress::parse(listen, "--listen"), hil::daq::UdpAddress::parse(daq, "--daq"));
     spdlog::info("DAQ link: listening on {}, DAQ at {}", sock.local().text, sock.peer().text);
     // The scenario's faults act in the plant's step (hil::sim::PlantStep):
-    // hil-daq-sim applies them, a real unit cannot, and the bridge relays.
+    // hil-daq-standin applies them, a real unit cannot, and the bridge relays.
     const auto& sc = r.scenario();
     if (!sc.sensor_faults.empty() || !sc.actuator_faults.empty()) {
       spdlog::warn("the scenario's faults: ({} sensor, {} actuator, {}) are applied by the plant's simulation "
-                   "(hil-daq-sim), not by the bridge: on a real DAQ they do not happen",
+                   "(hil-daq-standin), not by the bridge: on a real DAQ they do not happen",
                    sc.sensor_faults.size(), sc.actuator_faults.size(), sc.source);
     }
     return Bridge(r, sock, silence_s).run();

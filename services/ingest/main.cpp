@@ -65,6 +65,13 @@ class IngestService {
       if (!state.valid) reject_.note(InputFault::invalid, state.stamp.frame_seq, state.reject_mask);
       if (c.out_of_range > before.out_of_range) st.last_rejection = InputFault::out_of_range;
       if (c.non_finite > before.non_finite) st.last_rejection = InputFault::non_finite;
+      if (state.valid) {
+        const auto finding = hil::ingest::main_finding(ingest_.last_flags());
+        if (finding != hil::ingest::PlausibilityCheck::none) {
+          st.last_detection = finding;
+          st.detected_by_check = ingest_.plausibility_counters().frames_by_check();
+        }
+      }
     }
     // Ingest's own counters per reason (a frame may have both), and the frames beyond the window.
     const auto& c = ingest_.counters();

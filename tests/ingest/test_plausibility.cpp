@@ -151,11 +151,15 @@ TEST(Plausibility, BadParametersNameTheirKey) {
   ip.checks.velocity_mismatch_mps = 0.1;
   EXPECT_NE(keys(ip.validate()).find("ingest.checks.velocity_mismatch_mps"), std::string::npos)
       << "estimated velocities follow the positions: nothing to compare";
+  ip.checks.velocity_mismatch_mps = 0.0;
+  ip.checks.channels[kDzs].stuck_samples = 5;
+  EXPECT_NE(keys(ip.validate()).find("ingest.checks.body_vel.stuck_samples"), std::string::npos)
+      << "a velocity channel ingest does not read";
 }
 
 // Ingest runs the checks on accepted frames only: a rejected (non-finite)
 // frame is no sample, so the accepted frames around it are not consecutive
-// (a gap for the checks) and a stuck run starts again after it.
+// and a stuck run starts again after it; but it arrived, so it is no gap.
 TEST(Plausibility, IngestChecksAcceptedFramesOnly) {
   IngestParams ip;
   ip.checks.channels[kAccel].stuck_samples = 3;
@@ -171,8 +175,13 @@ TEST(Plausibility, IngestChecksAcceptedFramesOnly) {
     const bool stuck = (ingest.last_flags().stuck >> kAccel & 1U) != 0;
     EXPECT_EQ(stuck, k >= 6) << "runs 0-1 and 4-...: the third consecutive accepted frame is 6, frame " << k;
   }
+  EXPECT_EQ(ingest.plausibility_counters().gaps, 0U);
+  // A frame that never came is one: 8 was the last seen, 11 comes next (9 and 10 missing).
+  f.stamp = {11, 11};
+  f.raw[kAccel] = 1.0;
+  (void)ingest.process(f);
+  EXPECT_EQ(ingest.last_flags().frames_missing, 2U);
   EXPECT_EQ(ingest.plausibility_counters().gaps, 1U);
-  EXPECT_EQ(ingest.plausibility_counters().frames_missing, 2U);
 }
 
 }  // namespace

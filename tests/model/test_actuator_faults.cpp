@@ -70,6 +70,19 @@ TEST(ActuatorFaults, ValidationNamesTheKeyOfTheFileItem) {
   EXPECT_TRUE(validate_actuator_faults({fault(K::supply_pressure, 0, 1, plant.actuator.P_s_pa)}, plant).empty());
   EXPECT_TRUE(has(validate_actuator_faults({fault(K::leakage, 0, 1, -1.0)}, plant), "faults[0].value"));
   EXPECT_TRUE(has(validate_actuator_faults({fault(K::bypass_stuck, 0, 1, 2.0)}, plant), "faults[0].value"));
+  EXPECT_TRUE(has(validate_actuator_faults({fault(K::bypass_stuck, 0, 1, 0.5 * plant.bypass.seat_opening)}, plant),
+                  "faults[0].value"))
+      << "an opening the seated poppet cannot have";
+  PlantParams coarse;
+  coarse.integrator.max_step_s = 1e-3;
+  EXPECT_TRUE(has(validate_actuator_faults({fault(K::leakage, 0, 1, 2500.0)}, coarse), "faults[0].value"))
+      << "beta h = 2.5 > 2: RK4 would diverge";
+  EXPECT_TRUE(validate_actuator_faults({fault(K::leakage, 0, 1, 1900.0)}, coarse).empty());
+  EXPECT_TRUE(validate_actuator_faults({fault(K::valve_gain, 0.1, 0.2, 0.5), fault(K::valve_gain, 0.3, 1, 0.5)}, plant)
+                  .empty())
+      << "0.1 + 0.2 meets 0.3: back to back, not overlapping";
+  EXPECT_THROW(ActuatorFaults({fault(K::valve_gain, 0, 1, -0.5)}, plant), ConfigError)
+      << "a list built in code is checked too";
   EXPECT_TRUE(has(validate_actuator_faults({fault(K::spool_stuck, -0.1, 1)}, plant), "faults[0].start_s"));
   EXPECT_TRUE(has(validate_actuator_faults({fault(K::spool_stuck, 0, 0)}, plant), "faults[0].duration_s"));
   // The keys of the file's items: faults[3] and faults[5] of a mixed list.
@@ -89,12 +102,13 @@ TEST(ActuatorFaults, ValidationNamesTheKeyOfTheFileItem) {
 }
 
 TEST(ActuatorFaults, ConditionIsTheNominalOneWithEveryActiveFault) {
-  const ActuatorParams a;
+  const PlantParams plant;
+  const ActuatorParams& a = plant.actuator;
   using K = ActuatorFaultKind;
   const ActuatorFaults f({fault(K::valve_gain, 0.3, 0.2, 0.25), fault(K::supply_pressure, 0.4, 0.3, 4e6),
                           fault(K::leakage, 0.1, 0.1, 30.0), fault(K::spool_stuck, 0.6, 0.1),
                           fault(K::bypass_stuck, 0.9, INFINITY, 1.0)},
-                         a);
+                         plant);
   const ActuatorCondition nominal = ActuatorCondition::nominal(a);
   EXPECT_EQ(f.at(0.0), nominal);
   EXPECT_TRUE(f.at(0.0).hydraulics_nominal(a));

@@ -221,6 +221,9 @@ TEST_F(MonitorEmptyDomain, RejectionsPerReasonAreShown) {
   h.rejected_by_reason(std::vector<std::uint64_t>(rig::kInputFaultCount, 0));
   h.rejected_inputs(2);  // before the monitor: the baseline
   h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::non_finite)] = 2;
+  // Plausibility findings likewise (an ingest's; any process may carry them).
+  h.detected_by_check(std::vector<std::uint64_t>(ingest::kPlausibilityCheckCount, 0));
+  h.detected_by_check()[static_cast<std::size_t>(ingest::PlausibilityCheck::gap)] = 5;
   auto plant_of = [](const Json& snap) -> Json {
     for (const auto& q : snap["processes"]) {
       if (q["name"] == "plant") return q;
@@ -239,6 +242,8 @@ TEST_F(MonitorEmptyDomain, RejectionsPerReasonAreShown) {
   h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::future_frame)] = 3;
   h.rejected_by_reason()[static_cast<std::size_t>(rig::InputFault::non_finite)] = 3;
   h.last_rejection(static_cast<std::uint32_t>(rig::InputFault::future_frame));
+  h.detected_by_check()[static_cast<std::size_t>(ingest::PlausibilityCheck::stuck)] = 19;
+  h.last_detection(static_cast<std::uint32_t>(ingest::PlausibilityCheck::stuck));
   Json snap;
   for (int i = 0; i < 100 && (plant["rejected_inputs"].is_null() || plant["rejected_inputs"] != 4); ++i) {
     w.write(h);
@@ -249,10 +254,13 @@ TEST_F(MonitorEmptyDomain, RejectionsPerReasonAreShown) {
   EXPECT_EQ(plant["rejected_inputs"], 4) << plant.dump();
   EXPECT_EQ(plant["rejected_by_reason"], Json::parse(R"({"non_finite": 1, "future_frame": 3})")) << plant.dump();
   EXPECT_EQ(plant["last_rejection"], "future_frame");
+  EXPECT_EQ(plant["detected_by_check"], Json::parse(R"({"stuck": 19})")) << "the 5 gaps were before the monitor";
+  EXPECT_EQ(plant["last_detection"], "stuck");
   const auto errs = validate_schema(schema, snap);
   EXPECT_TRUE(errs.empty()) << errs.front();
   const std::string text = render_text(snap);
   EXPECT_NE(text.find("rejected: non_finite 1 future_frame 3 (last: future_frame)"), std::string::npos) << text;
+  EXPECT_NE(text.find("plausibility: stuck 19 (last: stuck)"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -171,6 +171,20 @@ TEST(Session, BadFilesGiveClearErrors) {
                 e.find("malformed") != std::string::npos)
         << e;
   }
+  for (const int version : {kSessionFormatVersion - 1, kSessionFormatVersion + 1}) {
+    // Another format's file: refused by name (an older one's messages no longer decode).
+    const auto other = dir / ("format" + std::to_string(version) + ".db3");
+    write_file(other, bytes);
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(other.c_str(), &db), SQLITE_OK);
+    sqlite3_exec(db, ("PRAGMA user_version = " + std::to_string(version)).c_str(), nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+    const std::string e = error_of(other.string());
+    EXPECT_NE(e.find("session format " + std::to_string(version) + " is " +
+                     (version < kSessionFormatVersion ? "older" : "newer")),
+              std::string::npos)
+        << e;
+  }
   {
     SessionReader r(good.string());
     try {

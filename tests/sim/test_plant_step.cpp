@@ -299,5 +299,40 @@ TEST(PlantStep, StuckSensorIsDetectedByIngestWithinItsSamples) {
   EXPECT_EQ(ingest.plausibility_counters().stuck_onsets[static_cast<std::size_t>(SensorChannel::body_accel)], 1U);
 }
 
+
+// Without a bypass the safe state hands the state to the passive twin and
+// back: a stuck spool stays where it stuck through both hand-overs, and so
+// does the valve's opening past the play (the play's memory goes along).
+TEST(PlantStep, StuckSpoolHoldsItsOpeningThroughThePassiveTwin) {
+  const std::string file = std::string(HIL_SOURCE_DIR) + "/configs/scenarios/paper_road1.yaml";
+  const config::Scenario sc = config::load_scenario(
+      file, {"duration=1.0", "actuator.bypass.enabled=false", "faults=[{kind: spool_stuck, start_s: 0.2, duration_s: 0.5}]"});
+  SafeStateConfig safe;
+  safe.max_missed_commands = 3;
+  safe.hold_s = 0.02;
+  PlantStep step(sc, safe);
+  double x_sp = 0.0, x_v = 0.0;
+  std::size_t on_twin = 0;
+  for (std::uint64_t k = 0; k < step.step_count(); ++k) {
+    PlantTruth truth;
+    SensorFrame frame;
+    step.sample(k, static_cast<std::int64_t>(k) * 1'000'000, truth, frame);
+    if (k == 200) {
+      x_sp = truth.x_sp_m;
+      x_v = truth.x_v_m;
+    }
+    if (k > 200 && k < 700) {
+      ASSERT_EQ(truth.x_sp_m, x_sp) << "frame " << k;
+      ASSERT_EQ(truth.x_v_m, x_v) << "frame " << k;
+    }
+    on_twin += step.mode() == SafeMode::passive ? 1 : 0;
+    // A command that turns round (so the play's memory sits off-centre), none from 0.3 s to 0.45 s.
+    const double cmd = 0.5 * sc.plant.actuator.spool_stroke_m * std::sin(2 * M_PI * 5.0 * static_cast<double>(k) * 1e-3);
+    (void)step.advance(!(k >= 300 && k < 450), cmd);
+  }
+  EXPECT_GT(on_twin, 100U) << "the safe state handed over to the twin and back";
+  EXPECT_NE(x_v, x_sp) << "the play's memory was off-centre when the spool stuck (else the test shows nothing)";
+}
+
 }  // namespace
 }  // namespace hil::sim

@@ -38,6 +38,17 @@ Problems IngestParams::validate(const std::string& prefix) const {
   require(p, checks.velocity_mismatch_mps == 0.0 || velocity_source == VelocitySource::measured,
           prefix + ".checks.velocity_mismatch_mps", checks.velocity_mismatch_mps,
           "needs measured velocities (ingest.velocity_source: measured): estimated ones follow the positions");
+  if (velocity_source != VelocitySource::measured) {
+    // The velocity channels are neither read nor range-checked then: a check on them would see anything.
+    for (const SensorChannel vel : {SensorChannel::body_vel, SensorChannel::wheel_vel}) {
+      const ChannelChecks& cc = checks.channels[static_cast<std::size_t>(vel)];
+      const std::string key = prefix + ".checks." + model::channel_name(vel);
+      require(p, cc.max_rate == 0.0, key + ".max_rate", cc.max_rate,
+              "checks a velocity channel ingest does not read (velocity_source: estimated)");
+      require(p, cc.stuck_samples == 0, key + ".stuck_samples", cc.stuck_samples,
+              "checks a velocity channel ingest does not read (velocity_source: estimated)");
+    }
+  }
   return p;
 }
 
@@ -112,6 +123,8 @@ PlantState Ingest::process(const SensorFrame& frame) {
     held.t_s = frame.t_s;
     held.valid = false;
     held.reject_mask = mask;
+    plausibility_.note_rejected(frame.stamp.frame_seq);
+    last_flags_ = {};
     return held;
   }
 

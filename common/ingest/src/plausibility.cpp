@@ -1,5 +1,6 @@
 #include "hil/ingest/plausibility.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hil/model/sensor_model.h"
@@ -15,6 +16,25 @@ constexpr SensorChannel kPos[2] = {SensorChannel::body_disp, SensorChannel::whee
 constexpr SensorChannel kVel[2] = {SensorChannel::body_vel, SensorChannel::wheel_vel};
 
 }  // namespace
+
+const char* key_of(PlausibilityCheck c) noexcept {
+  switch (c) {
+    case PlausibilityCheck::none: return "none";
+    case PlausibilityCheck::rate: return "rate";
+    case PlausibilityCheck::stuck: return "stuck";
+    case PlausibilityCheck::mismatch: return "mismatch";
+    case PlausibilityCheck::gap: return "gap";
+  }
+  return "unknown";
+}
+
+PlausibilityCheck main_finding(const PlausibilityFlags& f) noexcept {
+  if (f.stuck != 0) return PlausibilityCheck::stuck;
+  if (f.mismatch != 0) return PlausibilityCheck::mismatch;
+  if (f.rate != 0) return PlausibilityCheck::rate;
+  if (f.frames_missing != 0) return PlausibilityCheck::gap;
+  return PlausibilityCheck::none;
+}
 
 Problems PlausibilityParams::validate(const std::string& prefix) const {
   Problems p;
@@ -69,6 +89,8 @@ Plausibility::Plausibility(const PlausibilityParams& params, double sample_perio
 void Plausibility::reset() noexcept {
   have_prev_ = false;
   prev_seq_ = 0;
+  have_seen_ = false;
+  last_seen_seq_ = 0;
   stuck_run_ = {};
   mismatch_run_[0] = mismatch_run_[1] = 0;
   last_ = {};
@@ -78,7 +100,7 @@ void Plausibility::reset() noexcept {
 PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double, kSensorChannelCount>& v) noexcept {
   PlausibilityFlags f;
   const std::uint64_t step = have_prev_ && seq > prev_seq_ ? seq - prev_seq_ : 0;
-  if (params_.detect_gaps && step > 1) f.frames_missing = step - 1;
+  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) f.frames_missing = seq - last_seen_seq_ - 1;
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
     const ChannelChecks& c = params_.channels[i];
     if (c.max_rate > 0.0 && step > 0 &&
@@ -88,7 +110,7 @@ PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double
     if (c.stuck_samples > 0) {
       // N consecutive frames: a gap (frames not seen) starts a new run.
       if (stuck_run_[i] > 0 && step == 1 && std::abs(v[i] - stuck_ref_[i]) <= c.stuck_band) {
-        ++stuck_run_[i];
+        if (stuck_run_[i] < c.stuck_samples) ++stuck_run_[i];  // saturated: no wrap in a long run
       } else {
         stuck_ref_[i] = v[i];
         stuck_run_[i] = 1;
@@ -105,7 +127,8 @@ PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double
       }
       const double from_position = (v[z] - prev_[z]) / dt_;
       const double measured = 0.5 * (v[dz] + prev_[dz]);
-      mismatch_run_[pair] = std::abs(from_position - measured) > params_.velocity_mismatch_mps ? mismatch_run_[pair] + 1 : 0;
+      const bool off = std::abs(from_position - measured) > params_.velocity_mismatch_mps;
+      mismatch_run_[pair] = off ? std::min(mismatch_run_[pair] + 1, params_.mismatch_samples) : 0;
       if (mismatch_run_[pair] >= params_.mismatch_samples) f.mismatch |= (1U << z) | (1U << dz);
     }
   }
@@ -124,7 +147,19 @@ PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double
   prev_ = v;
   prev_seq_ = seq;
   have_prev_ = true;
+  last_seen_seq_ = seq;
+  have_seen_ = true;
   return f;
+}
+
+void Plausibility::note_rejected(std::uint64_t seq) noexcept {
+  if (have_seen_ && seq <= last_seen_seq_) return;  // stale: nothing new
+  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) {
+    ++counters_.gaps;
+    counters_.frames_missing += seq - last_seen_seq_ - 1;
+  }
+  last_seen_seq_ = seq;
+  have_seen_ = true;
 }
 
 }  // namespace hil::ingest

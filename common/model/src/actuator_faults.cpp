@@ -9,8 +9,10 @@ namespace {
 constexpr std::string_view kNames[kActuatorFaultKindCount] = {"spool_stuck", "valve_gain", "supply_pressure",
                                                               "leakage", "bypass_stuck"};
 
+/// Overlap beyond the edges' 1 ns tolerance (0.1 + 0.2 meets 0.3 back to back).
 bool overlap(const ActuatorFault& a, const ActuatorFault& b) {
-  return a.start_s < b.start_s + b.duration_s && b.start_s < a.start_s + a.duration_s;
+  const double tol = ActuatorFault::kTimeTolerance_s;
+  return a.start_s < b.start_s + b.duration_s - tol && b.start_s < a.start_s + a.duration_s - tol;
 }
 
 }  // namespace
@@ -49,10 +51,17 @@ Problems validate_actuator_faults(const std::vector<ActuatorFault>& faults, cons
       case ActuatorFaultKind::leakage:
         require(p, std::isfinite(f.value) && f.value >= 0.0 && f.value <= 1e4, k + "value", f.value,
                 "must be in [0, 1e4] 1/s (the leakage beta during the fault)");
+        // RK4 on ḟ_a = −β f_a is stable for β h <= 2.78; the plant keeps 2.
+        require(p, !(f.value * plant.integrator.max_step_s > 2.0), k + "value", f.value,
+                "times sim.max_step_s (" + std::to_string(plant.integrator.max_step_s) +
+                    " s) exceeds 2: the integration would diverge (shorten sim.max_step_s)");
         break;
       case ActuatorFaultKind::bypass_stuck:
         require(p, std::isfinite(f.value) && f.value >= 0.0 && f.value <= 1.0, k + "value", f.value,
                 "must be in [0, 1] (the opening it is stuck at: 0 closed, 1 open)");
+        require(p, !(f.value > 0.0 && f.value < plant.bypass.seat_opening), k + "value", f.value,
+                "is below actuator.bypass.seat_opening (" + std::to_string(plant.bypass.seat_opening) +
+                    "): the poppet would sit closed; say 0 for stuck closed");
         if (!plant.bypass.enabled) {
           p.push_back({k + "kind", "bypass_stuck", "needs a bypass (actuator.bypass.enabled: true)"});
         }
@@ -68,8 +77,10 @@ Problems validate_actuator_faults(const std::vector<ActuatorFault>& faults, cons
   return p;
 }
 
-ActuatorFaults::ActuatorFaults(std::vector<ActuatorFault> faults, const ActuatorParams& nominal)
-    : faults_(std::move(faults)), nominal_(ActuatorCondition::nominal(nominal)) {}
+ActuatorFaults::ActuatorFaults(std::vector<ActuatorFault> faults, const PlantParams& plant)
+    : faults_(std::move(faults)), nominal_(ActuatorCondition::nominal(plant.actuator)) {
+  throw_if_any(validate_actuator_faults(faults_, plant), "actuator faults");
+}
 
 ActuatorCondition ActuatorFaults::at(double t_s) const noexcept {
   ActuatorCondition c = nominal_;

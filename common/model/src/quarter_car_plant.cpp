@@ -113,12 +113,14 @@ void QuarterCarPlant::reset(double t0_s) {
   }
 }
 
-void QuarterCarPlant::set_state(const PlantVector& x, double t_s) {
+void QuarterCarPlant::set_state(const PlantVector& x, double t_s) { set_state(x, t_s, x[kXsp]); }
+
+void QuarterCarPlant::set_state(const PlantVector& x, double t_s, double x_v_m) {
   x_ = x;
   t_s_ = t_s;
   road_now_ = road_->sample(t_s);
-  x_v_ = x_[kXsp];
-  project_onto_limits();
+  x_v_ = x_v_m;
+  project_onto_limits();  // also x_v onto the play band of the (clamped) x_sp
 }
 
 int QuarterCarPlant::substeps_for(double dt_s) const {

@@ -116,6 +116,10 @@ void Monitor::Impl::add_reader() {
         p.base_rejected = s.rejected_inputs();
         const auto& by = s.rejected_by_reason();
         for (std::size_t i = 0; i < by.size() && i < rig::kInputFaultCount; ++i) p.base_rejected_by[i] = by[i];
+        const auto& found = s.detected_by_check();
+        for (std::size_t i = 0; i < found.size() && i < ingest::kPlausibilityCheckCount; ++i) {
+          p.base_detected_by[i] = found[i];
+        }
         p.base_liveliness = s.liveliness_changes();
       } else if (m.reception_timestamp_ns > p.health_rx_ns) {
         const double dt = static_cast<double>(m.reception_timestamp_ns - p.health_rx_ns) * 1e-9;

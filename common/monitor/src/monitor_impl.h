@@ -9,6 +9,7 @@
 // The loop join is a class of its own (hil/monitor/loop_join.h).
 #include "hil/monitor/monitor.h"
 
+#include "hil/ingest/plausibility.h"
 #include "hil/rig/inputs.h"
 
 #include <spdlog/spdlog.h>
@@ -149,6 +150,7 @@ struct ProcessInfo {
   std::uint64_t base_lost = 0;
   std::uint64_t base_rejected = 0;
   rig::FaultCounts base_rejected_by{};  ///< per reason, when the monitor first heard of the process
+  std::array<std::uint64_t, ingest::kPlausibilityCheckCount> base_detected_by{};  ///< plausibility findings, likewise
   std::uint64_t base_liveliness = 0;
   std::int64_t health_rx_ns = 0;
   std::int64_t health_src_ns = 0;   // the writer's stamp of the newest Health

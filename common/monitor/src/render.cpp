@@ -151,6 +151,13 @@ std::string render_text(const Json& s) {
       if (p["last_rejection"].is_string()) o << " (last: " << p["last_rejection"].get<std::string>() << ")";
       o << "\n";
     }
+    // What the plausibility checks found (frames per check), when they found something.
+    if (p.contains("detected_by_check") && p["detected_by_check"].is_object() && !p["detected_by_check"].empty()) {
+      o << "      plausibility:";
+      for (const auto& [check, n] : p["detected_by_check"].items()) o << " " << check << " " << n.get<std::uint64_t>();
+      if (p["last_detection"].is_string()) o << " (last: " << p["last_detection"].get<std::string>() << ")";
+      o << "\n";
+    }
   }
   if (s.contains("thresholds")) {
     o << "\nTHRESHOLDS\n";

@@ -302,6 +302,18 @@ Json Monitor::Impl::build(double window_s) {
       pj["last_rejection"] = h.last_rejection() == 0 || h.last_rejection() >= rig::kInputFaultCount
                                  ? Json(nullptr)
                                  : Json(rig::key_of(static_cast<rig::InputFault>(h.last_rejection())));
+      // Plausibility findings (ingest.checks) per check, since the monitor joined.
+      Json found = Json::object();
+      const auto& checks = h.detected_by_check();
+      for (std::size_t i = 1; i < checks.size() && i < ingest::kPlausibilityCheckCount; ++i) {
+        const std::uint64_t base = p->base_detected_by[i];
+        const std::uint64_t count = checks[i] >= base ? checks[i] - base : checks[i];
+        if (count > 0) found[ingest::key_of(static_cast<ingest::PlausibilityCheck>(i))] = count;
+      }
+      pj["detected_by_check"] = found;
+      pj["last_detection"] = h.last_detection() == 0 || h.last_detection() >= ingest::kPlausibilityCheckCount
+                                 ? Json(nullptr)
+                                 : Json(ingest::key_of(static_cast<ingest::PlausibilityCheck>(h.last_detection())));
       pj["liveliness_changes"] = h.liveliness_changes();
       lost_sum += lost;
       rejected_sum += rej;
@@ -333,6 +345,8 @@ Json Monitor::Impl::build(double window_s) {
       pj["rejected_inputs"] = nullptr;
       pj["rejected_by_reason"] = nullptr;
       pj["last_rejection"] = nullptr;
+      pj["detected_by_check"] = nullptr;
+      pj["last_detection"] = nullptr;
       pj["liveliness_changes"] = nullptr;
       pj["deadline_missed"] = nullptr;
     }

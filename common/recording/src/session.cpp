@@ -357,6 +357,11 @@ SessionReader::SessionReader(const std::string& path) : impl_(std::make_unique<I
       throw SessionError(path + ": session format " + std::to_string(version) + " is newer than this build reads (" +
                          std::to_string(kSessionFormatVersion) + ")");
     }
+    if (version < kSessionFormatVersion) {
+      throw SessionError(path + ": session format " + std::to_string(version) + " is older than this build reads (" +
+                         std::to_string(kSessionFormatVersion) +
+                         ": hil/plant_truth and hil/health gained fields since); record the run again");
+    }
     return 0;
   });
   impl_->guarded("reading the metadata", [&] {

@@ -188,6 +188,10 @@ void walk_fields(const hil_idl::Health& s, FieldSink& f) {
   for (const auto c : s.rejected_by_reason()) f.u64("", c);
   f.end_array();
   f.u64("last_rejection", s.last_rejection());
+  f.begin_array("detected_by_check", s.detected_by_check().size(), false);
+  for (const auto c : s.detected_by_check()) f.u64("", c);
+  f.end_array();
+  f.u64("last_detection", s.last_detection());
 }
 
 std::uint64_t frame_of(const hil_idl::FrameStamp& s) { return s.frame_seq(); }

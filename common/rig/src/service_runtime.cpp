@@ -468,6 +468,13 @@ void ServiceRuntime::publish_health(std::int64_t now_ns) {
   by_reason.resize(kInputFaultCount);  // allocates once (first Health), then reuses
   for (std::size_t i = 0; i < kInputFaultCount; ++i) by_reason[i] = stats_.rejected_by_fault[i];
   health_.last_rejection(static_cast<std::uint32_t>(stats_.last_rejection));
+  static_assert(ingest::kPlausibilityCheckCount <= hil_idl::HEALTH_MAX_REASONS, "Health carries every check");
+  if (stats_.last_detection != ingest::PlausibilityCheck::none) {
+    auto& by_check = health_.detected_by_check();
+    by_check.resize(ingest::kPlausibilityCheckCount);
+    for (std::size_t i = 0; i < ingest::kPlausibilityCheckCount; ++i) by_check[i] = stats_.detected_by_check[i];
+  }
+  health_.last_detection(static_cast<std::uint32_t>(stats_.last_detection));
   health_.compute_p50_ns(stats_.compute.percentile(0.50));
   health_.compute_p99_ns(stats_.compute.percentile(0.99));
   health_.compute_max_ns(stats_.compute.max());

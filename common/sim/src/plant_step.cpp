@@ -5,7 +5,9 @@
 namespace hil::sim {
 
 namespace {
-std::uint64_t fault_bit(std::uint32_t item) { return item < 64 ? std::uint64_t{1} << item : 0; }
+std::uint64_t fault_bit(std::uint32_t item) {
+  return item < config::Scenario::kMaxFaults ? std::uint64_t{1} << item : 0;
+}
 }  // namespace
 
 model::PlantParams PlantStep::passive_params(const model::PlantParams& p) {
@@ -21,7 +23,7 @@ PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
       bypass_physical_(sc.plant.bypass.enabled && sc.plant.actuator_active),
       sensors_(sc.sensors),
       faults_(sc.sensor_faults, sc.sensors),
-      actuator_faults_(sc.actuator_faults, sc.plant.actuator),
+      actuator_faults_(sc.actuator_faults, sc.plant),
       nominal_(model::ActuatorCondition::nominal(sc.plant.actuator)),
       condition_(nominal_),
       safe_(safe),
@@ -29,6 +31,11 @@ PlantStep::PlantStep(const config::Scenario& sc, const SafeStateConfig& safe)
       n_(sc.sim.step_count()) {
   active_.reset(0.0);
   passive_.reset(0.0);
+  // The faults' bits and active masks hold 32 (a scenario built in code is not parsed).
+  if (sc.sensor_faults.size() + sc.actuator_faults.size() > config::Scenario::kMaxFaults) {
+    throw ConfigError("faults: " + std::to_string(sc.sensor_faults.size() + sc.actuator_faults.size()) +
+                      " items, more than " + std::to_string(config::Scenario::kMaxFaults));
+  }
   for (std::size_t i = 0; i < sc.sensor_faults.size(); ++i) sensor_fault_bits_.push_back(fault_bit(sc.sensor_fault_item(i)));
   for (std::size_t i = 0; i < sc.actuator_faults.size(); ++i) {
     actuator_fault_bits_.push_back(fault_bit(sc.actuator_fault_item(i)));
@@ -83,9 +90,13 @@ void PlantStep::apply_actuator_faults(double t_s) noexcept {
 std::uint64_t PlantStep::faults_active(double t_s) const noexcept {
   std::uint64_t mask = 0;
   const std::uint32_t s = faults_.active_mask(t_s);
-  for (std::size_t i = 0; i < sensor_fault_bits_.size(); ++i) mask |= (s >> i & 1U) != 0 ? sensor_fault_bits_[i] : 0;
+  for (std::size_t i = 0; i < sensor_fault_bits_.size() && i < 32; ++i) {
+    mask |= (s >> i & 1U) != 0 ? sensor_fault_bits_[i] : 0;
+  }
   const std::uint32_t a = actuator_faults_.active_mask(t_s);
-  for (std::size_t i = 0; i < actuator_fault_bits_.size(); ++i) mask |= (a >> i & 1U) != 0 ? actuator_fault_bits_[i] : 0;
+  for (std::size_t i = 0; i < actuator_fault_bits_.size() && i < 32; ++i) {
+    mask |= (a >> i & 1U) != 0 ? actuator_fault_bits_[i] : 0;
+  }
   return mask;
 }
 
@@ -109,8 +120,9 @@ double PlantStep::advance(bool fresh, double i_sv_m, double bypass_cmd) noexcept
     model::PlantVector x = from.state();
     x[model::kFa] = 0.0;
     const double t_s = from.t_s();
+    const double x_v_m = from.x_v_m();  // the play's memory goes along: the opening does not jump
     on_passive_ = d.passive;
-    current().set_state(x, t_s);
+    current().set_state(x, t_s, x_v_m);
   }
   // To the absolute time of step k+1 from the index (as hil sim): never accumulated.
   current().advance_to(d.i_sv_m, static_cast<double>(k_ + 1) * dt_);

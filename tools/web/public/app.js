@@ -97,7 +97,8 @@ function renderProcesses(s) {
         c: p.deadline_missed && (p.deadline_missed.offered + p.deadline_missed.requested) > 0 ? "bad" : "" },
       { t: fmtNum(p.samples_lost) },
       { t: fmtNum(p.rejected_inputs) + rejectedWhy(p.rejected_by_reason), c: p.rejected_inputs > 0 ? "bad" : "" },
-      { t: p.detail ?? "", c: "l" },
+      { t: (p.detail ?? "") + (p.detected_by_check && Object.keys(p.detected_by_check).length
+          ? " plausibility:" + rejectedWhy(p.detected_by_check) : ""), c: "l" },
     ];
   });
   table($("processes-table"), [

@@ -5,7 +5,8 @@
 /// that reads a believable value that is wrong. Per frame k, per channel c
 /// (value v_k in the channel's SI unit, sample period dt):
 ///
-///   rate      |v_k − v_{k−1}| / dt > max_rate[c]                 (a jump: spike, wiring)
+///   rate      |v_k − v_j| / ((k − j) dt) > max_rate[c], j the last frame checked
+///                                                              (a jump: spike, wiring)
 ///   stuck     v_k stays within ±stuck_band[c] of the first of a run of
 ///             stuck_samples[c] consecutive frames (a gap starts a new run)
 ///                                                              (a frozen sensor)
@@ -13,12 +14,13 @@
 ///             (z_u, ż_u): |(z_k − z_{k−1})/dt − (ż_k + ż_{k−1})/2| > velocity_mismatch_mps
 ///             for mismatch_samples consecutive frames        (one of the pair is wrong;
 ///             the trapezoid is exact for a velocity linear in time)
-///   gap       frame_seq advanced by more than 1 (frames lost on the way)
+///   gap       frame_seq advanced by more than 1 past the last frame seen,
+///             checked or rejected (frames lost on the way)
 ///
 /// A stuck channel is flagged from the stuck_samples-th sample of the run
 /// on, so a sensor that freezes at frame j is flagged at frame
-/// j + stuck_samples − 1 at the latest. Every check is off until configured
-/// (0); thresholds are per channel, in its unit. Detection only: what is done
+/// j + stuck_samples − 1 at the latest. Every check but the gap's is off
+/// until configured (0); thresholds are per channel, in its unit. Detection only: what is done
 /// about a flag is the reaction's (the alarms). Real-time safe: no
 /// allocation, no logging, no throw.
 
@@ -30,6 +32,12 @@
 #include "hil/core/signals.h"
 
 namespace hil::ingest {
+
+/// Reason codes of the checks (Health::detected_by_check, idl/Health.idl).
+enum class PlausibilityCheck : std::uint8_t { none = 0, rate = 1, stuck = 2, mismatch = 3, gap = 4 };
+inline constexpr std::size_t kPlausibilityCheckCount = 5;
+/// A stable identifier ("stuck"), for JSON keys and logs.
+const char* key_of(PlausibilityCheck c) noexcept;
 
 struct ChannelChecks {
   double max_rate = 0.0;            ///< [unit/s], > 0; 0: off
@@ -62,7 +70,15 @@ struct PlausibilityCounters {
   std::array<std::uint64_t, kSensorChannelCount> stuck_onsets{};
   std::array<std::uint64_t, kSensorChannelCount> rate_onsets{};
   std::uint64_t mismatch_onsets = 0;
+
+  /// Frames with each finding, by reason code (element 0 unused): what Health carries.
+  std::array<std::uint64_t, kPlausibilityCheckCount> frames_by_check() const noexcept {
+    return {0, rate_frames, stuck_frames, mismatch_frames, gaps};
+  }
 };
+
+/// The reason of a frame's findings, the most telling first (stuck, mismatch, rate, gap); none if clear.
+PlausibilityCheck main_finding(const PlausibilityFlags& f) noexcept;
 
 /// "body_accel stuck (1 onset), 3 frame gaps (7 frames missing)": what
 /// `now` found beyond `before` (empty: nothing new). Allocates: for reports.
@@ -77,6 +93,9 @@ class Plausibility {
   /// Checks frame `seq` with calibrated values `v` (all finite: the caller's
   /// range check comes first; a rejected frame is not passed in).
   PlausibilityFlags check(std::uint64_t seq, const std::array<double, kSensorChannelCount>& v) noexcept;
+  /// Frame `seq` arrived and was rejected: seen (no gap), not a sample (the
+  /// frames around it are not consecutive for the rate, stuck and mismatch runs).
+  void note_rejected(std::uint64_t seq) noexcept;
   void reset() noexcept;
   const PlausibilityCounters& counters() const noexcept { return counters_; }
   const PlausibilityParams& params() const noexcept { return params_; }
@@ -87,7 +106,9 @@ class Plausibility {
   double dt_;
   bool enabled_;
   bool have_prev_ = false;
-  std::uint64_t prev_seq_ = 0;
+  std::uint64_t prev_seq_ = 0;  ///< the last frame checked
+  bool have_seen_ = false;
+  std::uint64_t last_seen_seq_ = 0;  ///< the last frame checked or rejected
   std::array<double, kSensorChannelCount> prev_{};
   std::array<double, kSensorChannelCount> stuck_ref_{};
   std::array<std::uint32_t, kSensorChannelCount> stuck_run_{};

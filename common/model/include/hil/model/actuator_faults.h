@@ -88,7 +88,8 @@ struct ActuatorCondition {
 
 class ActuatorFaults {
  public:
-  ActuatorFaults(std::vector<ActuatorFault> faults, const ActuatorParams& nominal);
+  /// @throws ConfigError if validate_actuator_faults(faults, plant) finds a problem
+  ActuatorFaults(std::vector<ActuatorFault> faults, const PlantParams& plant);
 
   /// The condition at t_s: every active fault applied to the nominal actuator.
   ActuatorCondition at(double t_s) const noexcept;

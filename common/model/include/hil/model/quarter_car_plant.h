@@ -459,6 +459,9 @@ class QuarterCarPlant {
   /// Sets the state directly (tests, restarts from a recorded state).
   /// The play memory is set to the opening consistent with x_sp.
   void set_state(const PlantVector& x, double t_s);
+  /// The same with the play's memory given (x_v: its output, within x_sp ± h),
+  /// as another plant had it: a hand-over that keeps the valve's opening.
+  void set_state(const PlantVector& x, double t_s, double x_v_m);
 
   /// Integrates over dt_s with i_sv held. Real-time safe: no allocation.
   void advance(double i_sv_m, double dt_s);

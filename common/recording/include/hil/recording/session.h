@@ -52,7 +52,9 @@ namespace hil::recording {
 
 struct TypeOps;
 
-inline constexpr int kSessionFormatVersion = 1;
+/// 2: PlantTruth gained faults_active and Health detected_by_check (the
+/// messages of a format-1 file no longer decode: refused, by name).
+inline constexpr int kSessionFormatVersion = 2;
 inline constexpr std::int32_t kSessionApplicationId = 0x48494C53;  // 'HILS'
 
 /// A session file cannot be created, written, opened or read; the message

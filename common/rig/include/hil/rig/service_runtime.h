@@ -52,6 +52,7 @@
 #include "hil/rig/cpu_watchdog.h"
 #include "hil/rig/inputs.h"
 #include "hil/rig/rig_config.h"
+#include "hil/ingest/plausibility.h"
 #include "hil/rig/shutdown_receipts.h"
 #include "hil/rig/stats.h"
 #include "hil/rig/topic_types.h"
@@ -66,6 +67,10 @@ struct CycleStats {
   std::uint64_t rejected_inputs = 0; ///< inputs rejected (invalid, non-finite, out of range, beyond the frame window, ...)
   FaultCounts rejected_by_fault{};   ///< the same per reason (InputFault code), for Health::rejected_by_reason
   InputFault last_rejection = InputFault::none;  ///< reason of the last rejected input (Health::last_rejection)
+  /// Plausibility findings per reason code (ingest::PlausibilityCheck), for
+  /// Health::detected_by_check; all 0 in a process that checks nothing.
+  std::array<std::uint64_t, ingest::kPlausibilityCheckCount> detected_by_check{};
+  ingest::PlausibilityCheck last_detection = ingest::PlausibilityCheck::none;
   std::uint64_t stale_inputs = 0;    ///< inputs older than expected (dropped)
   std::uint64_t skipped_frames = 0;  ///< frames never answered because a newer one came first
   std::uint64_t held_cycles = 0;     ///< steps run on a held input (zero-order hold)
