@@ -9,10 +9,8 @@ namespace {
 constexpr std::string_view kNames[kActuatorFaultKindCount] = {"spool_stuck", "valve_gain", "supply_pressure",
                                                               "leakage", "bypass_stuck"};
 
-/// Overlap beyond the edges' 1 ns tolerance (0.1 + 0.2 meets 0.3 back to back).
 bool overlap(const ActuatorFault& a, const ActuatorFault& b) {
-  const double tol = ActuatorFault::kTimeTolerance_s;
-  return a.start_s < b.start_s + b.duration_s - tol && b.start_s < a.start_s + a.duration_s - tol;
+  return fault_windows_overlap(a.start_s, a.duration_s, b.start_s, b.duration_s);
 }
 
 }  // namespace
@@ -29,13 +27,11 @@ std::optional<ActuatorFaultKind> actuator_fault_kind(std::string_view name) noex
 Problems validate_actuator_faults(const std::vector<ActuatorFault>& faults, const PlantParams& plant,
                                   const std::vector<std::string>& keys, const std::string& prefix) {
   Problems p;
-  auto key_of = [&](std::size_t i) { return i < keys.size() ? keys[i] : prefix + "[" + std::to_string(i) + "]"; };
+  auto key_of = [&](std::size_t i) { return fault_key(keys, prefix, i); };
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const ActuatorFault& f = faults[i];
     const std::string k = key_of(i) + ".";
-    require(p, std::isfinite(f.start_s) && f.start_s >= 0.0, k + "start_s", f.start_s, "must be finite and >= 0");
-    require(p, !std::isnan(f.duration_s) && f.duration_s > 0.0, k + "duration_s", f.duration_s,
-            "must be > 0 (absent: to the end of the run)");
+    validate_fault_window(p, k, f.start_s, f.duration_s);
     switch (f.kind) {
       case ActuatorFaultKind::spool_stuck:
         break;

@@ -16,9 +16,7 @@ constexpr std::uint64_t kFaultSeedSalt = 0x5eed'fa17'0000'0001ULL;
 bool exclusive(SensorFaultKind k) { return k == SensorFaultKind::stuck || k == SensorFaultKind::non_finite; }
 
 bool overlap(const SensorFault& a, const SensorFault& b) {
-  const double a_end = a.start_s + a.duration_s;
-  const double b_end = b.start_s + b.duration_s;
-  return a.start_s < b_end && b.start_s < a_end;
+  return fault_windows_overlap(a.start_s, a.duration_s, b.start_s, b.duration_s);
 }
 
 }  // namespace
@@ -35,13 +33,11 @@ std::optional<SensorFaultKind> sensor_fault_kind(std::string_view name) noexcept
 Problems validate_sensor_faults(const std::vector<SensorFault>& faults, const std::vector<std::string>& keys,
                                 const std::string& prefix) {
   Problems p;
-  auto key_of = [&](std::size_t i) { return i < keys.size() ? keys[i] : prefix + "[" + std::to_string(i) + "]"; };
+  auto key_of = [&](std::size_t i) { return fault_key(keys, prefix, i); };
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const SensorFault& f = faults[i];
     const std::string k = key_of(i) + ".";
-    require(p, std::isfinite(f.start_s) && f.start_s >= 0.0, k + "start_s", f.start_s, "must be finite and >= 0");
-    require(p, !std::isnan(f.duration_s) && f.duration_s > 0.0, k + "duration_s", f.duration_s,
-            "must be > 0 (absent: to the end of the run)");
+    validate_fault_window(p, k, f.start_s, f.duration_s);
     switch (f.kind) {
       case SensorFaultKind::offset:
       case SensorFaultKind::drift:

@@ -5,6 +5,23 @@ namespace hil::monitor {
 
 namespace {
 
+/// Counts per reason code since the monitor's baseline (codes 1..n-1; a count
+/// below its baseline: a restarted process, counted from 0), keyed by name;
+/// and the name of the last code (null for 0 or out of range).
+template <class Code, std::size_t N, class Seq, class KeyOf>
+Json counts_since(const Seq& now, const std::array<std::uint64_t, N>& base, KeyOf key_of) {
+  Json by = Json::object();
+  for (std::size_t i = 1; i < now.size() && i < N; ++i) {
+    const std::uint64_t count = now[i] >= base[i] ? now[i] - base[i] : now[i];
+    if (count > 0) by[key_of(static_cast<Code>(i))] = count;
+  }
+  return by;
+}
+template <class Code, std::size_t N, class KeyOf>
+Json last_code(std::uint32_t code, KeyOf key_of) {
+  return code == 0 || code >= N ? Json(nullptr) : Json(key_of(static_cast<Code>(code)));
+}
+
 Json endpoint_json(const EndpointInfo& e, const std::map<Prefix, ParticipantInfo>& parts) {
   Json j;
   const auto it = parts.find(prefix_of(e.guid));
@@ -291,29 +308,15 @@ Json Monitor::Impl::build(double window_s) {
       pj["samples_lost"] = lost;
       pj["rejected_inputs"] = rej;
       // Why, per reason (the same baseline as rejected_inputs), and the last one's reason.
-      Json by = Json::object();
-      const auto& reasons = h.rejected_by_reason();
-      for (std::size_t i = 1; i < reasons.size() && i < rig::kInputFaultCount; ++i) {
-        const std::uint64_t base = p->base_rejected_by[i];
-        const std::uint64_t count = reasons[i] >= base ? reasons[i] - base : reasons[i];
-        if (count > 0) by[rig::key_of(static_cast<rig::InputFault>(i))] = count;
-      }
-      pj["rejected_by_reason"] = by;
-      pj["last_rejection"] = h.last_rejection() == 0 || h.last_rejection() >= rig::kInputFaultCount
-                                 ? Json(nullptr)
-                                 : Json(rig::key_of(static_cast<rig::InputFault>(h.last_rejection())));
+      const auto rig_key = [](rig::InputFault f) { return rig::key_of(f); };
+      const auto check_key = [](ingest::PlausibilityCheck c) { return ingest::key_of(c); };
+      pj["rejected_by_reason"] = counts_since<rig::InputFault>(h.rejected_by_reason(), p->base_rejected_by, rig_key);
+      pj["last_rejection"] = last_code<rig::InputFault, rig::kInputFaultCount>(h.last_rejection(), rig_key);
       // Plausibility findings (ingest.checks) per check, since the monitor joined.
-      Json found = Json::object();
-      const auto& checks = h.detected_by_check();
-      for (std::size_t i = 1; i < checks.size() && i < ingest::kPlausibilityCheckCount; ++i) {
-        const std::uint64_t base = p->base_detected_by[i];
-        const std::uint64_t count = checks[i] >= base ? checks[i] - base : checks[i];
-        if (count > 0) found[ingest::key_of(static_cast<ingest::PlausibilityCheck>(i))] = count;
-      }
-      pj["detected_by_check"] = found;
-      pj["last_detection"] = h.last_detection() == 0 || h.last_detection() >= ingest::kPlausibilityCheckCount
-                                 ? Json(nullptr)
-                                 : Json(ingest::key_of(static_cast<ingest::PlausibilityCheck>(h.last_detection())));
+      pj["detected_by_check"] =
+          counts_since<ingest::PlausibilityCheck>(h.detected_by_check(), p->base_detected_by, check_key);
+      pj["last_detection"] =
+          last_code<ingest::PlausibilityCheck, ingest::kPlausibilityCheckCount>(h.last_detection(), check_key);
       pj["liveliness_changes"] = h.liveliness_changes();
       lost_sum += lost;
       rejected_sum += rej;

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "hil/core/problems.h"
+#include "hil/model/fault_window.h"
 #include "hil/model/plant_params.h"
 
 namespace hil::model {
@@ -53,7 +54,7 @@ struct ActuatorFault {
   bool active(double t_s) const noexcept {
     return t_s >= start_s - kTimeTolerance_s && t_s < start_s + duration_s - kTimeTolerance_s;
   }
-  static constexpr double kTimeTolerance_s = 1e-9;
+  static constexpr double kTimeTolerance_s = kFaultTimeTolerance_s;
 };
 
 /// Problems of a list of actuator faults for the plant `plant`, keyed

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "hil/core/problems.h"
+#include "hil/model/fault_window.h"
 #include "hil/core/signals.h"
 #include "hil/model/sensor_model.h"
 
@@ -59,7 +60,7 @@ struct SensorFault {
   /// A sample instant (k / rate, rounded) on a fault's edge counts as on it:
   /// a fault from 0.3 s starts at sample 300 of a 1 kHz run, whichever way
   /// 300 × 0.001 rounds.
-  static constexpr double kTimeTolerance_s = 1e-9;
+  static constexpr double kTimeTolerance_s = kFaultTimeTolerance_s;
 };
 
 /// Problems of a list of faults, keyed `keys[i].key` (keys[i]: the item's
