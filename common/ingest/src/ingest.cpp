@@ -130,7 +130,11 @@ PlantState Ingest::process(const SensorFrame& frame) {
 
   have_frame_ = true;
   last_seq_ = frame.stamp.frame_seq;
-  if (plausibility_.enabled() || params_.checks.detect_gaps) last_flags_ = plausibility_.check(last_seq_, v);
+  if (plausibility_.enabled()) {
+    last_flags_ = plausibility_.check(last_seq_, v);
+  } else if (params_.checks.detect_gaps) {
+    last_flags_ = plausibility_.check_gap(last_seq_);  // the default: no per-channel work
+  }
   PlantState s;
   s.stamp = frame.stamp;
   s.t_s = frame.t_s;

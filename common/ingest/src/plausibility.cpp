@@ -152,6 +152,19 @@ PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double
   return f;
 }
 
+PlausibilityFlags Plausibility::check_gap(std::uint64_t seq) noexcept {
+  PlausibilityFlags f;
+  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) f.frames_missing = seq - last_seen_seq_ - 1;
+  counters_.gaps += f.frames_missing > 0 ? 1 : 0;
+  counters_.frames_missing += f.frames_missing;
+  last_ = f;
+  prev_seq_ = seq;
+  have_prev_ = true;
+  last_seen_seq_ = seq;
+  have_seen_ = true;
+  return f;
+}
+
 void Plausibility::note_rejected(std::uint64_t seq) noexcept {
   if (have_seen_ && seq <= last_seen_seq_) return;  // stale: nothing new
   if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) {

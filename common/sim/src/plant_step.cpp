@@ -62,7 +62,9 @@ void PlantStep::sample(std::uint64_t k, std::int64_t stamp_ns, PlantTruth& truth
   if (!actuator_faults_.empty()) apply_actuator_faults(static_cast<double>(k) * dt_);
   truth = current().truth();
   truth.stamp = stamp;
-  truth.faults_active = faults_active(static_cast<double>(k) * dt_);
+  if (!sensor_fault_bits_.empty() || !actuator_fault_bits_.empty()) {
+    truth.faults_active = faults_active(static_cast<double>(k) * dt_);
+  }
   frame = sensors_.sample(truth, stamp);
   if (!faults_.empty()) faults_.apply(static_cast<double>(k) * dt_, frame);
 }

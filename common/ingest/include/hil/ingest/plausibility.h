@@ -96,6 +96,9 @@ class Plausibility {
   /// Frame `seq` arrived and was rejected: seen (no gap), not a sample (the
   /// frames around it are not consecutive for the rate, stuck and mismatch runs).
   void note_rejected(std::uint64_t seq) noexcept;
+  /// Only the gap check, for frame `seq` (what check() does with every other
+  /// check off, without its per-channel work: the default configuration).
+  PlausibilityFlags check_gap(std::uint64_t seq) noexcept;
   void reset() noexcept;
   const PlausibilityCounters& counters() const noexcept { return counters_; }
   const PlausibilityParams& params() const noexcept { return params_; }
