@@ -11,6 +11,18 @@ namespace {
 
 constexpr std::size_t ch(SensorChannel c) { return static_cast<std::size_t>(c); }
 
+/// The gap check, for every frame that arrives (checked or rejected): the
+/// frames skipped since the last one seen (0 undetected, at the first, or for
+/// a stale frame), and `seq` becomes the last one seen.
+std::uint64_t see_frame(bool detect, bool& have_seen, std::uint64_t& last_seen, std::uint64_t seq) noexcept {
+  const std::uint64_t missing = detect && have_seen && seq > last_seen + 1 ? seq - last_seen - 1 : 0;
+  if (!have_seen || seq > last_seen) {
+    last_seen = seq;
+    have_seen = true;
+  }
+  return missing;
+}
+
 /// The channels of a position/velocity pair (body: 0, wheel: 1).
 constexpr SensorChannel kPos[2] = {SensorChannel::body_disp, SensorChannel::wheel_disp};
 constexpr SensorChannel kVel[2] = {SensorChannel::body_vel, SensorChannel::wheel_vel};
@@ -100,7 +112,7 @@ void Plausibility::reset() noexcept {
 PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double, kSensorChannelCount>& v) noexcept {
   PlausibilityFlags f;
   const std::uint64_t step = have_prev_ && seq > prev_seq_ ? seq - prev_seq_ : 0;
-  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) f.frames_missing = seq - last_seen_seq_ - 1;
+  f.frames_missing = see_frame(params_.detect_gaps, have_seen_, last_seen_seq_, seq);
   for (std::size_t i = 0; i < kSensorChannelCount; ++i) {
     const ChannelChecks& c = params_.channels[i];
     if (c.max_rate > 0.0 && step > 0 &&
@@ -147,32 +159,24 @@ PlausibilityFlags Plausibility::check(std::uint64_t seq, const std::array<double
   prev_ = v;
   prev_seq_ = seq;
   have_prev_ = true;
-  last_seen_seq_ = seq;
-  have_seen_ = true;
   return f;
 }
 
 PlausibilityFlags Plausibility::check_gap(std::uint64_t seq) noexcept {
   PlausibilityFlags f;
-  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) f.frames_missing = seq - last_seen_seq_ - 1;
+  f.frames_missing = see_frame(params_.detect_gaps, have_seen_, last_seen_seq_, seq);
   counters_.gaps += f.frames_missing > 0 ? 1 : 0;
   counters_.frames_missing += f.frames_missing;
   last_ = f;
   prev_seq_ = seq;
   have_prev_ = true;
-  last_seen_seq_ = seq;
-  have_seen_ = true;
   return f;
 }
 
 void Plausibility::note_rejected(std::uint64_t seq) noexcept {
-  if (have_seen_ && seq <= last_seen_seq_) return;  // stale: nothing new
-  if (params_.detect_gaps && have_seen_ && seq > last_seen_seq_ + 1) {
-    ++counters_.gaps;
-    counters_.frames_missing += seq - last_seen_seq_ - 1;
-  }
-  last_seen_seq_ = seq;
-  have_seen_ = true;
+  const std::uint64_t missing = see_frame(params_.detect_gaps, have_seen_, last_seen_seq_, seq);
+  counters_.gaps += missing > 0 ? 1 : 0;
+  counters_.frames_missing += missing;
 }
 
 }  // namespace hil::ingest
